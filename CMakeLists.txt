@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.22)
+project(guideway VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GUIDEWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GUIDEWAY_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(TBB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 REQUIRED)
+
+# Warnings on our own targets only (conventions.md).
+add_library(guideway_warnings INTERFACE)
+target_compile_options(guideway_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion>)
+
+# Version and git commit are stamped into every output (provenance).
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GUIDEWAY_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GUIDEWAY_GIT_COMMIT)
+  set(GUIDEWAY_GIT_COMMIT "unknown")
+endif()
+configure_file(engine/src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
+
+file(GLOB GUIDEWAY_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/src/*.cpp)
+add_library(guideway_core STATIC ${GUIDEWAY_CORE_SOURCES} ${CMAKE_BINARY_DIR}/generated/version.cpp)
+target_include_directories(guideway_core PUBLIC ${CMAKE_SOURCE_DIR}/engine/include)
+target_include_directories(guideway_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(guideway_core
+  PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES}
+  PRIVATE guideway_warnings)
+target_compile_definitions(guideway_core PUBLIC ${HDF5_DEFINITIONS})
+
+file(GLOB GUIDEWAY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/cli/*.cpp)
+add_executable(guideway ${GUIDEWAY_CLI_SOURCES})
+target_link_libraries(guideway PRIVATE guideway_core CLI11::CLI11 guideway_warnings)
+set_target_properties(guideway PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(GUIDEWAY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB GUIDEWAY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
+  add_executable(guideway_tests ${GUIDEWAY_TEST_SOURCES})
+  target_link_libraries(guideway_tests PRIVATE guideway_core GTest::gtest GTest::gtest_main guideway_warnings)
+  target_compile_definitions(guideway_tests PRIVATE
+    GUIDEWAY_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
+    GUIDEWAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    GUIDEWAY_BINARY="$<TARGET_FILE:guideway>")
+  add_dependencies(guideway_tests guideway)
+  gtest_discover_tests(guideway_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
+
+if(GUIDEWAY_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB GUIDEWAY_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+  if(GUIDEWAY_BENCH_SOURCES)
+    add_executable(guideway_bench ${GUIDEWAY_BENCH_SOURCES})
+    target_link_libraries(guideway_bench PRIVATE guideway_core benchmark::benchmark benchmark::benchmark_main)
+  endif()
+endif()

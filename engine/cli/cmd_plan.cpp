@@ -1,0 +1,18 @@
+// `guideway plan`: placeholder until its issue lands; says so and exits 2.
+#include <iostream>
+
+#include "commands.h"
+#include "guideway/errors.h"
+
+namespace guideway::cli {
+
+CLI::App* add_plan_command(CLI::App& app, Action& action) {
+  auto* sub = app.add_subcommand("plan", "(not available in this build)");
+  action = [] {
+    std::cerr << "error: 'guideway plan' is not available in this build\n";
+    return kExitUsage;
+  };
+  return sub;
+}
+
+}  // namespace guideway::cli

@@ -1,0 +1,18 @@
+// `guideway slurm`: placeholder until its issue lands; says so and exits 2.
+#include <iostream>
+
+#include "commands.h"
+#include "guideway/errors.h"
+
+namespace guideway::cli {
+
+CLI::App* add_slurm_command(CLI::App& app, Action& action) {
+  auto* sub = app.add_subcommand("slurm", "(not available in this build)");
+  action = [] {
+    std::cerr << "error: 'guideway slurm' is not available in this build\n";
+    return kExitUsage;
+  };
+  return sub;
+}
+
+}  // namespace guideway::cli

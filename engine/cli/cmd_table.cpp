@@ -1,0 +1,18 @@
+// `guideway table`: placeholder until its issue lands; says so and exits 2.
+#include <iostream>
+
+#include "commands.h"
+#include "guideway/errors.h"
+
+namespace guideway::cli {
+
+CLI::App* add_table_command(CLI::App& app, Action& action) {
+  auto* sub = app.add_subcommand("table", "(not available in this build)");
+  action = [] {
+    std::cerr << "error: 'guideway table' is not available in this build\n";
+    return kExitUsage;
+  };
+  return sub;
+}
+
+}  // namespace guideway::cli

@@ -1,0 +1,88 @@
+// Exact normal modes of a k-span continuous beam on rigid pinned supports (seed Appendix A.1,
+// physics.md section 2), in the report's nondimensional form: X = x / l_s in [0, k], modes
+// normalised so that  integral_0^k phi_m(X)^2 dX = 1,  modal frequency omega_m / omega* = (lambda_m/pi)^2.
+//
+// Band j = 1, 2, ... holds exactly k eigenvalues in [j*pi, lambda_cc,j): lambda = j*pi with all
+// support moments zero, and for n = 1..k-1 the root of
+//     (cosh L sin L - sinh L cos L) / (sinh L - sin L) = -cos(n pi / k)
+// with support moments M_i = sin(i n pi / k).
+//
+// On span i (local xi in [0,1]) every mode is a combination of the four bounded functions
+//     b(xi) = [ sin(L xi), cos(L xi), exp(L (xi - 1)), exp(-L xi) ]
+// so shapes, slopes, curvatures and integrals (pad averages) are evaluated in closed form, with no
+// quadrature and no large intermediate numbers, for any lambda.
+#pragma once
+
+#include <array>
+#include <vector>
+
+namespace guideway {
+
+struct BeamMode {
+  double lambda = 0;           // eigenvalue per span length
+  double frequency_ratio = 0;  // omega_m / omega* = (lambda / pi)^2
+  int band = 1;                // 1-based band index
+  // coef[i] = coefficients of phi on span i in the basis b(xi) above (already normalised).
+  std::vector<std::array<double, 4>> coef;
+  // integral_start[i] = integral_0^i phi dX (the antiderivative at the start of span i).
+  std::vector<double> integral_start;
+};
+
+class BeamModes {
+ public:
+  // The first `mode_count` modes (ascending lambda) of a `spans`-span unit; spans >= 1,
+  // mode_count >= 1. Throws std::invalid_argument for bad arguments.
+  BeamModes(int spans, int mode_count);
+
+  int spans() const { return spans_; }
+  int size() const { return static_cast<int>(modes_.size()); }
+  const BeamMode& mode(int m) const { return modes_[m]; }
+  const std::vector<BeamMode>& modes() const { return modes_; }
+
+  // Point values on the unit, X in [0, k]; zero outside. Derivatives are d/dX.
+  double shape(int m, double X) const;
+  double slope(int m, double X) const;
+  double curvature(int m, double X) const;  // phi''
+  // Antiderivative  integral_0^X phi dX, clamped: 0 for X <= 0, the full integral for X >= k.
+  double integral(int m, double X) const;
+  // Average of phi over the part of the pad [Xc - Lp/2, Xc + Lp/2] that lies on the unit,
+  // divided by the whole pad length (a pad half off the unit carries half its load here).
+  // For Lp == 0 this is shape(m, Xc).
+  double pad_average(int m, double Xc, double Lp) const;
+
+ private:
+  int spans_;
+  std::vector<BeamMode> modes_;
+};
+
+// Clamped-clamped roots (cosh L cos L = 1) that close band j: 4.7300, 7.8532, ...
+double clamped_clamped_root(int band);
+
+// Evaluates all modes' shape and antiderivative at equally spaced points x0 + n*dx, n = 0, 1, ...
+// Within a span the basis is advanced by exact rotation / scaling recurrences and re-evaluated
+// from its closed form whenever a span boundary is crossed, so the hot loop evaluates no
+// trigonometric or hyperbolic function. Values outside [0, k] follow shape() / integral().
+class ShapeSampler {
+ public:
+  ShapeSampler(const BeamModes& modes, double x0, double dx);
+  // Moves to point n (must be the next point, or any point: a jump re-evaluates exactly).
+  void seek(long n);
+  void next() { seek(index_ + 1); }
+  long index() const { return index_; }
+  double position() const { return x_; }
+  const std::vector<double>& shape() const { return shape_; }      // phi_m(x)
+  const std::vector<double>& integral() const { return integral_; }  // integral_0^x phi_m
+
+ private:
+  void evaluate_exact();
+  void update_outputs();
+  const BeamModes& modes_;
+  double x0_, dx_, x_ = 0;
+  long index_ = -1;
+  int span_ = -2;  // span index of x (-1 before the unit, k after it)
+  std::vector<std::array<double, 4>> basis_;   // per mode: b(xi)
+  std::vector<std::array<double, 4>> step_;    // per mode: cos L dx, sin L dx, e^{L dx}, e^{-L dx}
+  std::vector<double> shape_, integral_;
+};
+
+}  // namespace guideway

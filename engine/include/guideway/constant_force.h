@@ -1,0 +1,71 @@
+// The partially coupled (constant suspension force) model: seed sections 3.2-3.4, Appendix D,
+// physics.md sections 3-4.
+//
+// 1. One k-span unit under the full passage of a two-pad vehicle whose pads each push with W/2
+//    spread over the pad length: modal equations
+//        a_m'' + 2 xi_m w_m a_m' + w_m^2 a_m = -1/4 [psi_m(X_f) + psi_m(X_r)],   w_m = (lambda_m/pi)^2
+//    in tau = omega* t, front pad mid-point at s = Vc tau / (2 pi) spans. Each step is integrated
+//    exactly for forcing that is linear in s over the step (first-order hold), so accuracy is set
+//    by the sampling of the forcing alone.
+// 2. Steady deflections under the pad mid-points on the endless chain of identical units (each at
+//    rest when the front pad reaches it), plus camber; Fourier series over one unit (period k).
+// 3. Vehicle response per harmonic from the transfer functions (vehicle.h).
+// Units: deflections in y* = 2 W l_s^3 / (pi^4 EI), moments in 2 W l_s / pi^2, accelerations in
+// omega_v^2 y* (and in g where M and Omega are given).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "guideway/beam_modes.h"
+#include "guideway/vehicle.h"
+
+namespace guideway {
+
+enum class FourierFrame { Common, RearPad };
+
+struct PartialProblem {
+  int k = 1;              // spans per unit
+  int modes = 0;          // modes per unit (0 = k)
+  double Vc = 0.5;        // crossing frequency ratio v / (l_s f*)
+  double La = 0.0;        // l_a / l_s
+  double Lp = 0.0;        // l_p / l_s
+  double xi_m = 0.0;      // modal damping ratio of every mode
+  double camber = 0.0;    // cosine camber amplitude per span, in y* (upward)
+  int harmonics = 0;      // Fourier terms (0 = 2k)
+  int steps_per_span = 256;
+  FourierFrame frame = FourierFrame::Common;
+  // Vehicle (optional: without Omega there is no frequency scale and no vehicle output).
+  VehicleParams vehicle;
+  std::optional<double> Omega;  // f* / f_v
+  std::optional<double> M;      // (m_v + m_u) / (rho a l_s): accelerations in g, force variation
+  bool histories = false;
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+struct PartialResult {
+  // Guideway, one passage of one unit.
+  double Ym = 0, Mtm = 0;            // max |midspan deflection| / |midspan moment| over spans, time
+  std::vector<double> Ym_span, Mtm_span;
+  // Pad mid-point deflections on the chain, s in [0, k) (front pad position).
+  double Yof_max = 0, Yor_max = 0;  // largest downward deflection (positive number)
+  double af0 = 0, ar0 = 0;           // mean values
+  std::vector<double> af, bf, ar, br;  // harmonics 1..n
+  // Vehicle (NaN-free only when Omega is given).
+  std::vector<double> freq_ratio;            // w_hat_i = i Vc Omega / k
+  std::vector<double> rms_front, rms_rear;   // per harmonic, units omega_v^2 y*
+  double peak_accel_front = 0, peak_accel_rear = 0;  // time-domain peaks, omega_v^2 y*
+  double peak_accel_front_g = 0, peak_accel_rear_g = 0;  // in g (needs M)
+  double force_variation = 0;  // estimated max |P/W - 1/2| / (1/2) (needs M), seed eqs. 3.1-3.2
+  bool has_vehicle = false;
+  bool has_mass_ratio = false;
+  // Histories (when asked): front position s over one period, pad deflections, accelerations.
+  std::vector<double> s, Yof, Yor, accel_front, accel_rear;
+  // Guideway histories over the passage: s, midspan deflection of every span (span-major).
+  std::vector<double> passage_s, midspan_deflection;
+};
+
+PartialResult solve_partial(const BeamModes& modes, const PartialProblem& problem);
+PartialResult solve_partial(const PartialProblem& problem);  // builds the modes
+
+}  // namespace guideway

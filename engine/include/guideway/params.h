@@ -1,0 +1,75 @@
+// The parameter catalogue: every key a job file or `guideway case` accepts.
+//
+// A case is a ParamSet: canonical values after unit conversion (SI for dimensional keys, plain
+// numbers for the report's nondimensional groups of seed Table 2.1, names for text keys).
+// `complete_parameters` is the single place that fills defaults, checks ranges and required keys,
+// and so defines the canonical form that case ids are hashed from.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "guideway/units.h"
+
+namespace guideway {
+
+using ParamValue = std::variant<double, std::string>;
+using ParamSet = std::map<std::string, ParamValue, std::less<>>;
+
+enum StudyMask : unsigned { kResponse = 1u, kDesign = 2u, kBothStudies = 3u };
+
+struct ParamInfo {
+  std::string name;
+  Quantity quantity;
+  unsigned studies;         // StudyMask
+  std::string description;  // one line, shown by --help and in the schema
+  // Admissible range of the canonical value; a value outside is an error before any case runs.
+  double min = -1e300;
+  bool min_inclusive = true;
+  double max = 1e300;
+  // Text keys: allowed names (empty = free text such as a table).
+  std::vector<std::string> choices;
+};
+
+// Raised for a bad parameter: names the key and the rule it broke.
+class ParamError : public std::runtime_error {
+ public:
+  ParamError(std::string key, const std::string& message)
+      : std::runtime_error(message), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+const std::vector<ParamInfo>& parameter_catalogue();
+const ParamInfo* find_parameter(std::string_view name);
+
+// Checks one value against its catalogue entry (type, range, choices). Throws ParamError.
+void check_parameter(const ParamInfo& info, const ParamValue& value);
+
+// Fills defaults and checks a complete case for `study` ("response" | "design") and `solver`
+// ("partial" | "coupled" | "auto"): unknown keys, wrong types, out-of-range values, missing
+// required keys and conflicting keys (say Vc together with speed) are ParamErrors.
+ParamSet complete_parameters(std::string_view study, std::string_view solver, const ParamSet& given);
+
+// Converts one value as typed on the command line (`guideway case key=value`) with the same
+// rules as a job file: the text is read as a YAML scalar or flow value ("100 ft", "[90 mph,
+// 120 mph]", "{table: [[2 Hz, 0.04 g]]}"). Throws ParamError naming the key.
+ParamValue parse_parameter_value(std::string_view key, const std::string& text);
+
+// Canonical text of a value, stable across runs and platforms (doubles with 17 digits).
+std::string canonical_text(const ParamValue& value);
+
+// Accessors that throw ParamError when the key is missing or of the other type.
+double get_number(const ParamSet& params, std::string_view key);
+int get_int(const ParamSet& params, std::string_view key);
+const std::string& get_text(const ParamSet& params, std::string_view key);
+std::optional<double> find_number(const ParamSet& params, std::string_view key);
+
+}  // namespace guideway

@@ -1,0 +1,35 @@
+// The two-dimensional vehicle of seed section 2.3 as seen by the partially coupled model: heave
+// and pitch transfer functions from guideway deflection at the pads to body and unsprung
+// accelerations (seed Appendix A.4, physics.md section 4.4).
+//
+// Nondimensional: frequency w_hat = omega / omega_v with omega_v = sqrt(2 k_b / m_v); deflections
+// in y*; accelerations in omega_v^2 y*. Per suspension, with s = j w_hat and c = 1 + 2 xi_v s:
+//     [ mass s^2 + c     -c          ] [Y2]   [   0    ]
+//     [   -c         Mu s^2 + c + K  ] [Y1] = [ K Y_in ]
+// with mass = 1 for heave and Iv/3 for pitch (Iv = I_v / (m_v l_a^2 / 12)).
+#pragma once
+
+#include <complex>
+
+namespace guideway {
+
+struct VehicleParams {
+  double K = 10.0;     // primary / secondary stiffness ratio k_sr / k_b
+  double Mu = 0.0;     // unsprung / sprung mass ratio m_u / m_v
+  double Iv = 1.0;     // pitch inertia ratio
+  double xi_v = 0.25;  // secondary damping ratio b_b omega_v / (2 k_b)
+  // Throws std::invalid_argument naming the field: K > 0, Mu >= 0, Iv > 0, xi_v >= 0.
+  void validate() const;
+};
+
+enum class Mode2D { Heave, Pitch };
+
+struct Transfer {
+  std::complex<double> body;      // s^2 Y2 / Y_in : sprung (attachment point) acceleration
+  std::complex<double> unsprung;  // s^2 Y1 / Y_in : unsprung mass acceleration
+};
+
+// Transfer functions at w_hat = omega / omega_v (w_hat >= 0).
+Transfer transfer(const VehicleParams& v, Mode2D mode, double w_hat);
+
+}  // namespace guideway
