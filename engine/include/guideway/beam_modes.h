@@ -22,6 +22,7 @@ struct BeamMode {
   double lambda = 0;           // eigenvalue per span length
   double frequency_ratio = 0;  // omega_m / omega* = (lambda / pi)^2
   int band = 1;                // 1-based band index
+  double exp_neg_lambda = 0;   // exp(-lambda), used by the integrals
   // coef[i] = coefficients of phi on span i in the basis b(xi) above (already normalised).
   std::vector<std::array<double, 4>> coef;
   // integral_start[i] = integral_0^i phi dX (the antiderivative at the start of span i).

@@ -1,0 +1,299 @@
+// Exact modes of a k-span continuous beam on pinned supports (beam_modes.h, physics.md section 2).
+#include "guideway/beam_modes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace guideway {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// (cosh L sin L - sinh L cos L) / (sinh L - sin L): the ratio A/B of the three-moment equation,
+// written with tanh and sech so that it stays finite for any L.
+double moment_ratio(double L) {
+  const double e = std::exp(-L);
+  const double tanh_l = (1.0 - e * e) / (1.0 + e * e);
+  const double sech_l = 2.0 * e / (1.0 + e * e);
+  return (std::sin(L) - tanh_l * std::cos(L)) / (tanh_l - std::sin(L) * sech_l);
+}
+
+template <class F>
+double bisect(F&& f, double a, double b) {
+  double fa = f(a);
+  for (int it = 0; it < 200 && b - a > 1e-15 * b; ++it) {
+    const double m = 0.5 * (a + b);
+    const double fm = f(m);
+    if ((fm < 0) == (fa < 0)) {
+      a = m;
+      fa = fm;
+    } else {
+      b = m;
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+// Gauss-Legendre nodes and weights on [0, 1] (Newton on P_n), for the normalisation integral.
+struct GaussRule {
+  std::vector<double> x, w;
+  explicit GaussRule(int n) : x(n), w(n) {
+    for (int i = 0; i < n; ++i) {
+      double z = std::cos(kPi * (i + 0.75) / (n + 0.5));
+      double dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = z;
+        for (int j = 2; j <= n; ++j) {
+          const double p2 = ((2.0 * j - 1) * z * p1 - (j - 1.0) * p0) / j;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = n * (z * p1 - p0) / (z * z - 1);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-16) break;
+      }
+      x[i] = 0.5 * (1 - z);
+      w[i] = 1.0 / ((1 - z * z) * dp * dp);
+    }
+  }
+};
+
+std::array<double, 4> basis(double lambda, double xi) {
+  const double e1 = std::exp(lambda * (xi - 1.0));
+  return {std::sin(lambda * xi), std::cos(lambda * xi), e1, std::exp(-lambda * xi)};
+}
+
+double dot(const std::array<double, 4>& c, const std::array<double, 4>& b) {
+  return c[0] * b[0] + c[1] * b[1] + c[2] * b[2] + c[3] * b[3];
+}
+
+// integral_0^xi of c.b, given b(xi) and lambda.
+double span_integral(const std::array<double, 4>& c, const std::array<double, 4>& b, double lambda,
+                     double exp_neg_lambda) {
+  return (c[0] * (1.0 - b[1]) + c[1] * b[0] + c[2] * (b[2] - exp_neg_lambda) +
+          c[3] * (1.0 - b[3])) /
+         lambda;
+}
+
+// Span i (0-based) and local coordinate of X in [0, k]; X == k maps to the end of the last span.
+void locate(double X, int spans, int& span, double& xi) {
+  span = static_cast<int>(std::floor(X));
+  if (span >= spans) span = spans - 1;
+  if (span < 0) span = 0;
+  xi = X - span;
+}
+
+BeamMode make_sine_mode(int spans, int band) {
+  BeamMode m;
+  m.band = band;
+  m.lambda = band * kPi;
+  m.coef.resize(spans);
+  const double scale = std::sqrt(2.0 / spans);
+  for (int i = 0; i < spans; ++i) {
+    const double sign = ((band * i) % 2 == 0) ? 1.0 : -1.0;
+    m.coef[i] = {sign * scale, 0.0, 0.0, 0.0};
+  }
+  return m;
+}
+
+BeamMode make_coupled_mode(int spans, int band, int n, double lambda) {
+  BeamMode m;
+  m.band = band;
+  m.lambda = lambda;
+  m.coef.resize(spans);
+  const double E = std::exp(-lambda);
+  const double q = 1.0 / (1.0 - E * E);
+  const double sin_l = std::sin(lambda);
+  const double cot_l = std::cos(lambda) / sin_l;
+  const double s2 = 2.0 * lambda * lambda;
+  for (int i = 0; i < spans; ++i) {
+    // Support moments at the left (i) and right (i + 1) supports of span i.
+    const double ml = std::sin(i * n * kPi / spans);
+    const double mr = std::sin((i + 1) * n * kPi / spans);
+    // phi = [ml (S(1-xi) - s(1-xi)) + mr (S(xi) - s(xi))] / (2 L^2), with
+    // S(xi) = sinh(L xi)/sinh L, s(xi) = sin(L xi)/sin L, written in the bounded basis.
+    m.coef[i] = {(ml * cot_l - mr / sin_l) / s2, -ml / s2, (-ml * q * E + mr * q) / s2,
+                 (ml * q - mr * q * E) / s2};
+  }
+  return m;
+}
+
+void normalise(BeamMode& m, int spans) {
+  static const GaussRule rule(64);
+  double sum = 0;
+  for (int i = 0; i < spans; ++i) {
+    for (std::size_t g = 0; g < rule.x.size(); ++g) {
+      const double v = dot(m.coef[i], basis(m.lambda, rule.x[g]));
+      sum += rule.w[g] * v * v;
+    }
+  }
+  const double scale = 1.0 / std::sqrt(sum);
+  // Sign convention: the first span deflects in the direction of the first nonzero lobe > 0.
+  const double probe = dot(m.coef[0], basis(m.lambda, 0.5 / m.band));
+  const double sign = probe < 0 ? -1.0 : 1.0;
+  for (auto& c : m.coef)
+    for (double& v : c) v *= scale * sign;
+  m.exp_neg_lambda = std::exp(-m.lambda);
+  m.integral_start.assign(spans + 1, 0.0);
+  for (int i = 0; i < spans; ++i)
+    m.integral_start[i + 1] =
+        m.integral_start[i] + span_integral(m.coef[i], basis(m.lambda, 1.0), m.lambda, m.exp_neg_lambda);
+  m.frequency_ratio = (m.lambda / kPi) * (m.lambda / kPi);
+}
+
+}  // namespace
+
+double clamped_clamped_root(int band) {
+  const double c = (band + 0.5) * kPi;
+  auto f = [](double L) { return std::cos(L) - 2.0 * std::exp(-L) / (1.0 + std::exp(-2.0 * L)); };
+  return bisect(f, c - 0.3, c + 0.3);
+}
+
+BeamModes::BeamModes(int spans, int mode_count) : spans_(spans) {
+  if (spans < 1) throw std::invalid_argument("spans must be >= 1, got " + std::to_string(spans));
+  if (mode_count < 1)
+    throw std::invalid_argument("modes must be >= 1, got " + std::to_string(mode_count));
+  for (int band = 1; static_cast<int>(modes_.size()) < mode_count; ++band) {
+    std::vector<BeamMode> in_band;
+    in_band.push_back(make_sine_mode(spans, band));
+    const double lo = band * kPi;
+    const double hi = clamped_clamped_root(band);
+    for (int n = 1; n < spans; ++n) {
+      const double target = -std::cos(n * kPi / spans);
+      auto g = [&](double L) { return moment_ratio(L) - target; };
+      // Scan the band for the sign change, then bisect (the ratio runs monotonically across it).
+      const int samples = 64;
+      double a = lo + 1e-12, ga = g(a);
+      bool found = false;
+      for (int s = 1; s <= samples && !found; ++s) {
+        const double b = lo + (hi - lo) * s / samples - (s == samples ? 1e-12 : 0.0);
+        const double gb = g(b);
+        if ((ga < 0) != (gb < 0)) {
+          in_band.push_back(make_coupled_mode(spans, band, n, bisect(g, a, b)));
+          found = true;
+        }
+        a = b;
+        ga = gb;
+      }
+      if (!found)
+        throw std::runtime_error("beam modes: no eigenvalue for n = " + std::to_string(n) +
+                                 " in band " + std::to_string(band));
+    }
+    std::sort(in_band.begin(), in_band.end(),
+              [](const BeamMode& x, const BeamMode& y) { return x.lambda < y.lambda; });
+    for (auto& m : in_band) {
+      if (static_cast<int>(modes_.size()) == mode_count) break;
+      normalise(m, spans);
+      modes_.push_back(std::move(m));
+    }
+  }
+}
+
+double BeamModes::shape(int m, double X) const {
+  if (X < 0 || X > spans_) return 0.0;
+  int i;
+  double xi;
+  locate(X, spans_, i, xi);
+  return dot(modes_[m].coef[i], basis(modes_[m].lambda, xi));
+}
+
+double BeamModes::slope(int m, double X) const {
+  if (X < 0 || X > spans_) return 0.0;
+  int i;
+  double xi;
+  locate(X, spans_, i, xi);
+  const auto& c = modes_[m].coef[i];
+  const auto b = basis(modes_[m].lambda, xi);
+  return modes_[m].lambda * (c[0] * b[1] - c[1] * b[0] + c[2] * b[2] - c[3] * b[3]);
+}
+
+double BeamModes::curvature(int m, double X) const {
+  if (X < 0 || X > spans_) return 0.0;
+  int i;
+  double xi;
+  locate(X, spans_, i, xi);
+  const auto& c = modes_[m].coef[i];
+  const auto b = basis(modes_[m].lambda, xi);
+  const double l = modes_[m].lambda;
+  return l * l * (-c[0] * b[0] - c[1] * b[1] + c[2] * b[2] + c[3] * b[3]);
+}
+
+double BeamModes::integral(int m, double X) const {
+  const auto& mode = modes_[m];
+  if (X <= 0) return 0.0;
+  if (X >= spans_) return mode.integral_start[spans_];
+  int i;
+  double xi;
+  locate(X, spans_, i, xi);
+  return mode.integral_start[i] + span_integral(mode.coef[i], basis(mode.lambda, xi), mode.lambda, mode.exp_neg_lambda);
+}
+
+double BeamModes::pad_average(int m, double Xc, double Lp) const {
+  if (Lp <= 0) return shape(m, Xc);
+  return (integral(m, Xc + 0.5 * Lp) - integral(m, Xc - 0.5 * Lp)) / Lp;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ShapeSampler::ShapeSampler(const BeamModes& modes, double x0, double dx)
+    : modes_(modes), x0_(x0), dx_(dx) {
+  const int n = modes.size();
+  basis_.resize(n);
+  step_.resize(n);
+  shape_.assign(n, 0.0);
+  integral_.assign(n, 0.0);
+  for (int m = 0; m < n; ++m) {
+    const double l = modes.mode(m).lambda;
+    step_[m] = {std::cos(l * dx), std::sin(l * dx), std::exp(l * dx), std::exp(-l * dx)};
+  }
+}
+
+void ShapeSampler::seek(long n) {
+  const double x = x0_ + static_cast<double>(n) * dx_;
+  const int k = modes_.spans();
+  int span = x < 0 ? -1 : (x >= k ? k : static_cast<int>(std::floor(x)));
+  const bool advance = (n == index_ + 1) && span == span_;
+  index_ = n;
+  x_ = x;
+  span_ = span;
+  if (span < 0 || span >= k) {
+    for (int m = 0; m < modes_.size(); ++m) {
+      shape_[m] = 0.0;
+      integral_[m] = span < 0 ? 0.0 : modes_.mode(m).integral_start[k];
+    }
+    return;
+  }
+  if (advance) {
+    for (int m = 0; m < modes_.size(); ++m) {
+      auto& b = basis_[m];
+      const auto& s = step_[m];
+      const double sn = b[0] * s[0] + b[1] * s[1];
+      const double cs = b[1] * s[0] - b[0] * s[1];
+      b = {sn, cs, b[2] * s[2], b[3] * s[3]};
+    }
+  } else {
+    evaluate_exact();
+  }
+  update_outputs();
+}
+
+void ShapeSampler::evaluate_exact() {
+  const double xi = x_ - span_;
+  for (int m = 0; m < modes_.size(); ++m) basis_[m] = basis(modes_.mode(m).lambda, xi);
+}
+
+void ShapeSampler::update_outputs() {
+  for (int m = 0; m < modes_.size(); ++m) {
+    const auto& mode = modes_.mode(m);
+    const auto& c = mode.coef[span_];
+    const auto& b = basis_[m];
+    shape_[m] = dot(c, b);
+    integral_[m] = mode.integral_start[span_] + span_integral(c, b, mode.lambda, mode.exp_neg_lambda);
+  }
+}
+
+}  // namespace guideway
