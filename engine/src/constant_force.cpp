@@ -1,0 +1,323 @@
+// The partially coupled (constant suspension force) solver: constant_force.h.
+#include "guideway/constant_force.h"
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace guideway {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Exact one-step map of  a'' + 2 z w a' + w^2 a = F(tau)  for F linear over the step
+// (first-order hold):  x1 = Phi x0 + G0 F0 + G1 F1,  x = (a, a').
+struct HoldStep {
+  Eigen::Matrix2d Phi;
+  Eigen::Vector2d G0, G1;
+};
+
+HoldStep first_order_hold(double w, double zeta, double dt) {
+  // Augmented state (a, a', F, F') with F' constant; its exponential gives all three maps.
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  A(0, 1) = 1.0;
+  A(1, 0) = -w * w;
+  A(1, 1) = -2.0 * zeta * w;
+  A(1, 2) = 1.0;
+  A(2, 3) = 1.0;
+  const Eigen::Matrix4d E = (A * dt).exp();
+  HoldStep h;
+  h.Phi = E.block<2, 2>(0, 0);
+  const Eigen::Vector2d gu = E.block<2, 1>(0, 2);
+  const Eigen::Vector2d gd = E.block<2, 1>(0, 3);
+  h.G1 = gd / dt;
+  h.G0 = gu - h.G1;
+  return h;
+}
+
+// Largest |v| of a sampled series, refined by a parabola through the three samples around it.
+double peak_magnitude(const double* v, long n, long stride = 1) {
+  long best = 0;
+  double vmax = -1;
+  for (long i = 0; i < n; ++i) {
+    const double a = std::abs(v[i * stride]);
+    if (a > vmax) {
+      vmax = a;
+      best = i;
+    }
+  }
+  if (best > 0 && best < n - 1) {
+    const double y0 = std::abs(v[(best - 1) * stride]), y2 = std::abs(v[(best + 1) * stride]);
+    const double curv = y0 - 2.0 * vmax + y2;
+    if (curv < 0) vmax -= (y0 - y2) * (y0 - y2) / (8.0 * curv);
+  }
+  return vmax;
+}
+
+double camber_at(double amplitude, double X) {
+  return amplitude == 0.0 ? 0.0 : amplitude * 0.5 * (1.0 - std::cos(2.0 * kPi * X));
+}
+
+// Sum over harmonics i = 1..n of Re(c_i e^{j i theta}) at P equally spaced theta in [0, 2 pi).
+std::vector<double> harmonic_series(const std::vector<std::complex<double>>& c, long P) {
+  std::vector<double> out(P, 0.0);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const double dtheta = 2.0 * kPi * static_cast<double>(i + 1) / static_cast<double>(P);
+    const std::complex<double> rot(std::cos(dtheta), std::sin(dtheta));
+    std::complex<double> z = c[i];
+    for (long p = 0; p < P; ++p) {
+      if ((p & 63) == 0) z = c[i] * std::polar(1.0, dtheta * static_cast<double>(p));
+      out[p] += z.real();
+      z *= rot;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void PartialProblem::validate() const {
+  auto bad = [](const std::string& field, const std::string& rule, double v) {
+    throw std::invalid_argument(field + " must be " + rule + ", got " + std::to_string(v));
+  };
+  if (k < 1) bad("k", ">= 1", k);
+  if (modes < 0) bad("modes", ">= 1", modes);
+  if (!(Vc > 0) || !std::isfinite(Vc)) bad("Vc", "> 0", Vc);
+  if (!(La >= 0) || !std::isfinite(La)) bad("La", ">= 0", La);
+  if (!(Lp >= 0) || !std::isfinite(Lp)) bad("Lp", ">= 0", Lp);
+  if (!(xi_m >= 0 && xi_m < 1)) bad("xi_m", "in [0, 1)", xi_m);
+  if (!std::isfinite(camber)) bad("camber", "finite", camber);
+  if (harmonics < 0) bad("harmonics", ">= 1", harmonics);
+  if (steps_per_span < 4) bad("steps_per_span", ">= 4", steps_per_span);
+  if (Omega && (!(*Omega > 0) || !std::isfinite(*Omega))) bad("Omega", "> 0", *Omega);
+  if (M && (!(*M >= 0) || !std::isfinite(*M))) bad("M", ">= 0", *M);
+  vehicle.validate();
+}
+
+PartialResult solve_partial(const PartialProblem& problem) {
+  problem.validate();
+  return solve_partial(BeamModes(problem.k, problem.modes > 0 ? problem.modes : problem.k), problem);
+}
+
+PartialResult solve_partial(const BeamModes& modes, const PartialProblem& p) {
+  p.validate();
+  if (modes.spans() != p.k)
+    throw std::invalid_argument("beam modes are for " + std::to_string(modes.spans()) +
+                                " spans, the problem has k = " + std::to_string(p.k));
+  const int k = p.k;
+  const int nm = modes.size();
+  const int N = p.steps_per_span;
+  const double h = 1.0 / N;
+  const int H = p.harmonics > 0 ? p.harmonics : 2 * k;
+
+  // Front pad mid-point positions s_n = n h, from the pad's leading edge reaching the unit
+  // (s = -Lp/2) until the rear pad has left it (s = k + La + Lp/2). Every s = j h on the steady
+  // window is a grid point, so the chain is assembled without interpolation.
+  const long n_start = -static_cast<long>(std::ceil(0.5 * p.Lp * N - 1e-9));
+  const long n_end = static_cast<long>(std::ceil((k + p.La + 0.5 * p.Lp) * N - 1e-9)) + 1;
+  const long points = n_end - n_start + 1;
+  const double dtau = 2.0 * kPi * h / p.Vc;
+
+  std::vector<HoldStep> hold(nm);
+  for (int m = 0; m < nm; ++m)
+    hold[m] = first_order_hold(modes.mode(m).frequency_ratio, p.xi_m, dtau);
+
+  // Samplers at the pad edges (finite pads) or pad mid-points (point forces).
+  const double x_first = static_cast<double>(n_start) * h;
+  std::vector<ShapeSampler> edges;
+  const bool pads = p.Lp > 0;
+  if (pads) {
+    for (double off : {0.5 * p.Lp, -0.5 * p.Lp, -p.La + 0.5 * p.Lp, -p.La - 0.5 * p.Lp})
+      edges.emplace_back(modes, x_first + off, h);
+  } else {
+    for (double off : {0.0, -p.La}) edges.emplace_back(modes, x_first + off, h);
+  }
+  std::vector<double> force(nm), force_next(nm);
+  auto evaluate_force = [&](std::vector<double>& f) {
+    for (int m = 0; m < nm; ++m) {
+      double psi;
+      if (pads) {
+        psi = (edges[0].integral()[m] - edges[1].integral()[m] + edges[2].integral()[m] -
+               edges[3].integral()[m]) /
+              p.Lp;
+      } else {
+        psi = edges[0].shape()[m] + edges[1].shape()[m];
+      }
+      f[m] = -0.25 * psi;  // -1/4 [psi(X_f) + psi(X_r)]: each pad carries W/2
+    }
+  };
+  for (auto& e : edges) e.seek(0);
+  evaluate_force(force);
+
+  std::vector<double> alpha(static_cast<std::size_t>(points) * nm, 0.0);
+  std::vector<Eigen::Vector2d> state(nm, Eigen::Vector2d::Zero());
+  for (long n = 1; n < points; ++n) {
+    for (auto& e : edges) e.next();
+    evaluate_force(force_next);
+    double* a = &alpha[static_cast<std::size_t>(n) * nm];
+    for (int m = 0; m < nm; ++m) {
+      const HoldStep& hs = hold[m];
+      state[m] = hs.Phi * state[m] + hs.G0 * force[m] + hs.G1 * force_next[m];
+      a[m] = state[m](0);
+    }
+    force.swap(force_next);
+  }
+
+  PartialResult r;
+  // Mid-span deflection and moment of every span over the passage.
+  std::vector<double> phi_mid(static_cast<std::size_t>(k) * nm), curv_mid(phi_mid.size());
+  for (int i = 0; i < k; ++i)
+    for (int m = 0; m < nm; ++m) {
+      phi_mid[i * nm + m] = modes.shape(m, i + 0.5);
+      curv_mid[i * nm + m] = modes.curvature(m, i + 0.5);
+    }
+  std::vector<double> ymid(static_cast<std::size_t>(points) * k), mmid(ymid.size());
+  for (long n = 0; n < points; ++n) {
+    const double* a = &alpha[static_cast<std::size_t>(n) * nm];
+    for (int i = 0; i < k; ++i) {
+      double y = 0, c = 0;
+      for (int m = 0; m < nm; ++m) {
+        y += a[m] * phi_mid[i * nm + m];
+        c += a[m] * curv_mid[i * nm + m];
+      }
+      ymid[static_cast<std::size_t>(i) * points + n] = y;
+      mmid[static_cast<std::size_t>(i) * points + n] = -c / (kPi * kPi);
+    }
+  }
+  r.Ym_span.resize(k);
+  r.Mtm_span.resize(k);
+  for (int i = 0; i < k; ++i) {
+    r.Ym_span[i] = peak_magnitude(&ymid[static_cast<std::size_t>(i) * points], points);
+    r.Mtm_span[i] = peak_magnitude(&mmid[static_cast<std::size_t>(i) * points], points);
+    r.Ym = std::max(r.Ym, r.Ym_span[i]);
+    r.Mtm = std::max(r.Mtm, r.Mtm_span[i]);
+  }
+
+  // Steady deflections at the pad mid-points on the endless chain, front position s in [0, k).
+  const long period = static_cast<long>(k) * N;
+  std::vector<double> yof(period), yor(period);
+  ShapeSampler front(modes, 0.0, h), rear(modes, -p.La, h);
+  for (long j = 0; j < period; ++j) {
+    front.seek(j);
+    const double* af = &alpha[static_cast<std::size_t>(j - n_start) * nm];
+    double y = 0;
+    for (int m = 0; m < nm; ++m) y += af[m] * front.shape()[m];
+    yof[j] = y + camber_at(p.camber, static_cast<double>(j) * h);
+    // The rear pad is on unit u; that unit responds as unit 0 did when the front pad was u*k back.
+    const long u = static_cast<long>(std::floor((static_cast<double>(j) * h - p.La) / k + 1e-12));
+    const long idx = j - u * period;
+    rear.seek(idx);
+    const double* ar = &alpha[static_cast<std::size_t>(idx - n_start) * nm];
+    y = 0;
+    for (int m = 0; m < nm; ++m) y += ar[m] * rear.shape()[m];
+    yor[j] = y + camber_at(p.camber, static_cast<double>(idx) * h - p.La);
+  }
+  r.Yof_max = -1e300;
+  r.Yor_max = -1e300;
+  for (long j = 0; j < period; ++j) {
+    r.Yof_max = std::max(r.Yof_max, -yof[j]);
+    r.Yor_max = std::max(r.Yor_max, -yor[j]);
+  }
+
+  // Fourier series over one unit (period k spans), both pads in the common frame.
+  r.af.assign(H, 0.0);
+  r.bf.assign(H, 0.0);
+  r.ar.assign(H, 0.0);
+  r.br.assign(H, 0.0);
+  for (long j = 0; j < period; ++j) {
+    r.af0 += yof[j];
+    r.ar0 += yor[j];
+  }
+  r.af0 /= static_cast<double>(period);
+  r.ar0 /= static_cast<double>(period);
+  for (int i = 1; i <= H; ++i) {
+    const double dth = 2.0 * kPi * i / static_cast<double>(period);
+    const std::complex<double> rot(std::cos(dth), std::sin(dth));
+    std::complex<double> z(1.0, 0.0);
+    double afs = 0, bfs = 0, ars = 0, brs = 0;
+    for (long j = 0; j < period; ++j) {
+      if ((j & 63) == 0) z = std::polar(1.0, dth * static_cast<double>(j));
+      afs += yof[j] * z.real();
+      bfs += yof[j] * z.imag();
+      ars += yor[j] * z.real();
+      brs += yor[j] * z.imag();
+      z *= rot;
+    }
+    const double scale = 2.0 / static_cast<double>(period);
+    r.af[i - 1] = afs * scale;
+    r.bf[i - 1] = bfs * scale;
+    r.ar[i - 1] = ars * scale;
+    r.br[i - 1] = brs * scale;
+  }
+
+  // Vehicle response per harmonic (needs the frequency scale Omega = f*/f_v).
+  if (p.Omega) {
+    r.has_vehicle = true;
+    const double g_per_unit = p.M ? 2.0 * *p.M / (*p.Omega * *p.Omega) : 0.0;  // omega_v^2 y*/g
+    r.has_mass_ratio = p.M.has_value();
+    std::vector<std::complex<double>> acc_f(H), acc_r(H), frc_f(H), frc_r(H);
+    r.freq_ratio.resize(H);
+    r.rms_front.resize(H);
+    r.rms_rear.resize(H);
+    for (int i = 1; i <= H; ++i) {
+      const double w = i * p.Vc * *p.Omega / k;
+      r.freq_ratio[i - 1] = w;
+      const Transfer th = transfer(p.vehicle, Mode2D::Heave, w);
+      const Transfer tp = transfer(p.vehicle, Mode2D::Pitch, w);
+      const std::complex<double> yf(r.af[i - 1], -r.bf[i - 1]), yr(r.ar[i - 1], -r.br[i - 1]);
+      const std::complex<double> ys = 0.5 * (yf + yr), ya = 0.5 * (yf - yr);
+      acc_f[i - 1] = th.body * ys + tp.body * ya;
+      acc_r[i - 1] = th.body * ys - tp.body * ya;
+      r.rms_front[i - 1] = std::abs(acc_f[i - 1]) / std::sqrt(2.0);
+      r.rms_rear[i - 1] = std::abs(acc_r[i - 1]) / std::sqrt(2.0);
+      // Suspension force variation (seed eqs. 3.1-3.2): body heave + pitch inertia and the
+      // unsprung inertia, relative to the static share W/2, in units of g.
+      const std::complex<double> heave = th.body * ys, pitch = (p.vehicle.Iv / 3.0) * tp.body * ya;
+      const std::complex<double> uf = th.unsprung * ys + tp.unsprung * ya;
+      const std::complex<double> ur = th.unsprung * ys - tp.unsprung * ya;
+      const double scale = g_per_unit / (1.0 + p.vehicle.Mu);
+      frc_f[i - 1] = (heave + pitch + p.vehicle.Mu * uf) * scale;
+      frc_r[i - 1] = (heave - pitch + p.vehicle.Mu * ur) * scale;
+    }
+    const long P = std::max<long>(period, 32L * H);
+    const std::vector<double> hf = harmonic_series(acc_f, P), hr = harmonic_series(acc_r, P);
+    r.peak_accel_front = peak_magnitude(hf.data(), P);
+    r.peak_accel_rear = peak_magnitude(hr.data(), P);
+    if (p.M) {
+      r.peak_accel_front_g = r.peak_accel_front * g_per_unit;
+      r.peak_accel_rear_g = r.peak_accel_rear * g_per_unit;
+      const std::vector<double> ff = harmonic_series(frc_f, P), fr = harmonic_series(frc_r, P);
+      r.force_variation = std::max(peak_magnitude(ff.data(), P), peak_magnitude(fr.data(), P));
+    }
+    if (p.histories) {
+      r.accel_front = hf;
+      r.accel_rear = hr;
+    }
+  }
+
+  if (p.frame == FourierFrame::RearPad) {
+    for (int i = 1; i <= H; ++i) {
+      const double th = 2.0 * kPi * i * p.La / k;
+      const double a = r.ar[i - 1], b = r.br[i - 1];
+      r.ar[i - 1] = a * std::cos(th) + b * std::sin(th);
+      r.br[i - 1] = b * std::cos(th) - a * std::sin(th);
+    }
+  }
+
+  if (p.histories) {
+    r.s.resize(period);
+    for (long j = 0; j < period; ++j) r.s[j] = static_cast<double>(j) * h;
+    r.Yof = yof;
+    r.Yor = yor;
+    r.passage_s.resize(points);
+    for (long n = 0; n < points; ++n) r.passage_s[n] = static_cast<double>(n + n_start) * h;
+    r.midspan_deflection = ymid;
+  }
+  return r;
+}
+
+}  // namespace guideway
