@@ -293,9 +293,9 @@ PartialResult solve_partial(const BeamModes& modes, const PartialProblem& p) {
       const std::vector<double> ff = harmonic_series(frc_f, P), fr = harmonic_series(frc_r, P);
       r.force_variation = std::max(peak_magnitude(ff.data(), P), peak_magnitude(fr.data(), P));
     }
-    if (p.histories) {
-      r.accel_front = hf;
-      r.accel_rear = hr;
+    if (p.histories) {  // on the same front-position grid as the deflection histories
+      r.accel_front = harmonic_series(acc_f, period);
+      r.accel_rear = harmonic_series(acc_r, period);
     }
   }
 
