@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Builds guideway and runs every test: the GoogleTest suite (ctest), the Python checks of the
+# cubes, job files and figures (pytest), and the single-node Slurm scale-out test.
+# On a fresh Debian machine this is the only command needed (it installs the packages first).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+export GUIDEWAY_BINARY="$PWD/build/release/guideway"
+ctest --test-dir build/release --output-on-failure -j2
+/usr/bin/python3 -m pytest -q tests/python
+if [ -x tests/slurm/run_slurm_test.sh ]; then
+  tests/slurm/run_slurm_test.sh
+fi
+echo "test.sh: all tests passed"
