@@ -1,16 +1,36 @@
-// `guideway validate`: placeholder until its issue lands; says so and exits 2.
+// `guideway validate JOB.yaml`: reads and checks a job file without running anything. Prints
+// "JOB.yaml: ok (N cases in D dimensions)", or every problem as "file:line:column: key: message"
+// (main.cpp prints a JobError's diagnostics) with exit code 2; an unreadable file is exit 3.
 #include <iostream>
+#include <string>
 
 #include "commands.h"
 #include "guideway/errors.h"
+#include "guideway/job.h"
 
 namespace guideway::cli {
 
 CLI::App* add_validate_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand("validate", "(not available in this build)");
-  action = [] {
-    std::cerr << "error: 'guideway validate' is not available in this build\n";
-    return kExitUsage;
+  auto* sub = app.add_subcommand("validate", "Check a job file; errors name file:line:column and the key");
+  sub->footer(
+      "Reads JOB.yaml, checks every key, value, unit and rule (docs/job-files.md), expands the\n"
+      "sweep and completes every case, without running any. Every problem is reported, one line\n"
+      "each, as FILE:LINE:COLUMN: KEY: what was expected.\n\n"
+      "Exit codes: 0 valid, 2 problems found, 3 the file cannot be read.\n\n"
+      "Example:\n"
+      "  $ guideway validate sweeps/fig3-1.yaml\n"
+      "  sweeps/fig3-1.yaml: ok (100 cases in 2 dimensions)\n"
+      "  $ guideway validate bad.yaml\n"
+      "  bad.yaml:6:5: fixed.spn_length: unknown parameter \"spn_length\"; did you mean \"span_length\"?");
+  auto path = std::make_shared<std::string>();
+  sub->add_option("JOB", *path, "job file (YAML)")->required();
+  action = [path] {
+    const Job job = load_job(*path);
+    const std::size_t n = job.case_count();
+    const std::size_t d = job.dims.size();
+    std::cout << *path << ": ok (" << n << (n == 1 ? " case" : " cases") << " in " << d
+              << (d == 1 ? " dimension" : " dimensions") << ")\n";
+    return kExitOk;
   };
   return sub;
 }

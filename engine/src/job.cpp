@@ -1,7 +1,24 @@
 // Job files: parsing, validation and expansion into cases (job.h).
+//
+// Reading is two passes over one yaml-cpp tree: a structural walk that reports duplicate keys
+// (yaml-cpp keeps both and silently answers lookups with the first), then the job keys
+// themselves. Every problem becomes a JobDiagnostic at the 1-based line:column of the node that
+// holds it; nothing throws until the whole file has been read, so the user sees every problem
+// at once. Finally every case is completed (params.h) and each distinct problem reported once.
 #include "guideway/job.h"
 
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <set>
 #include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "guideway/errors.h"
+#include "guideway/sha256.h"
+#include "param_yaml.h"
 
 namespace guideway {
 
@@ -21,5 +38,591 @@ std::string first_message(const std::vector<JobDiagnostic>& d) {
 
 JobError::JobError(std::vector<JobDiagnostic> diagnostics)
     : std::runtime_error(first_message(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+namespace {
+
+using detail::YamlValueError;
+
+// Cases checked one by one against the cross-key rules; beyond this the first case only (the
+// rules depend on which keys are present, the same in every case, and on a few value pairs).
+constexpr std::size_t kMaxCasesChecked = 200000;
+
+const std::vector<std::string> kTopKeys{"guideway", "name",  "study",   "solver",
+                                        "fixed",    "sweep", "outputs", "description"};
+
+std::string quote(std::string_view s) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  out.push_back('"');
+  out.append(s);
+  out.push_back('"');
+  return out;
+}
+
+struct Reader {
+  std::string file;
+  std::vector<JobDiagnostic> diags;
+  std::set<int> duplicate_positions;  // byte offsets of repeated keys, reported once
+
+  void add(const YAML::Mark& mark, std::string key, std::string message) {
+    JobDiagnostic d;
+    d.file = file;
+    d.line = mark.line >= 0 ? mark.line + 1 : 1;
+    d.column = mark.column >= 0 ? mark.column + 1 : 1;
+    d.key = std::move(key);
+    d.message = std::move(message);
+    diags.push_back(std::move(d));
+  }
+
+  // yaml-cpp keeps duplicate mapping keys; report every repeat at its own position.
+  void find_duplicates(const YAML::Node& node, const std::string& path) {
+    if (node.IsMap()) {
+      std::map<std::string, YAML::Mark> seen;
+      for (const auto& kv : node) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+        const std::string sub = path.empty() ? key : path + "." + key;
+        const auto [it, fresh] = seen.emplace(key, kv.first.Mark());
+        if (!fresh) {
+          duplicate_positions.insert(kv.first.Mark().pos);
+          add(kv.first.Mark(), sub,
+              "duplicate key (first given at line " + std::to_string(it->second.line + 1) +
+                  "); each key may appear once");
+        }
+        find_duplicates(kv.second, sub);
+      }
+    } else if (node.IsSequence()) {
+      std::size_t i = 0;
+      for (const auto& item : node) find_duplicates(item, path + "[" + std::to_string(i++) + "]");
+    }
+  }
+};
+
+// Where each parameter was given, for messages about the completed cases.
+struct Origin {
+  std::string path;
+  YAML::Mark mark;
+};
+
+struct Parsed {
+  Job job;
+  std::map<std::string, Origin, std::less<>> origins;
+  YAML::Mark fixed_mark;
+  bool study_ok = true;
+};
+
+bool scalar_is(const YAML::Node& n, const std::vector<std::string>& choices) {
+  return n.IsScalar() && std::find(choices.begin(), choices.end(), n.Scalar()) != choices.end();
+}
+
+bool valid_name(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '-';
+  });
+}
+
+// Values of one swept key: a scalar, a list, {from, to, step} or {linspace: [a, b, n]}.
+// Structured keys take a list of whole values (or one value); never their elements.
+std::vector<ParamValue> sweep_values(Reader& r, const ParamInfo& info, const YAML::Node& node,
+                                     const std::string& path) {
+  std::vector<ParamValue> out;
+  auto convert = [&](const YAML::Node& item) {
+    try {
+      out.push_back(detail::value_from_yaml(info, item));
+    } catch (const YamlValueError& e) {
+      r.add(e.mark, path, e.what());
+    }
+  };
+  if (node.IsSequence()) {
+    if (node.size() == 0) {
+      r.add(node.Mark(), path, "empty list: a swept key needs at least one value");
+      return out;
+    }
+    for (const auto& item : node) {
+      if (!detail::is_structured(info) && !item.IsScalar()) {
+        r.add(item.Mark(), path,
+              "list elements must be single values, got " + detail::node_kind(item));
+        continue;
+      }
+      convert(item);
+    }
+    return out;
+  }
+  if (!detail::is_structured(info) && node.IsMap()) {
+    if (!detail::is_range(node)) {
+      r.add(node.Mark(), path,
+            "expected a value, a list, {from, to, step} or {linspace: [a, b, n]}, got a mapping");
+      return out;
+    }
+    if (info.quantity == Quantity::Text) {
+      r.add(node.Mark(), path, "a range needs numbers; " + info.name + " takes names");
+      return out;
+    }
+    try {
+      for (double v : detail::expand_range(info.name, info.quantity, node)) {
+        try {
+          check_parameter(info, v);
+          out.push_back(v);
+        } catch (const ParamError& e) {
+          r.add(node.Mark(), path, std::string(e.what()) + " (a value of this range)");
+          return {};
+        }
+      }
+    } catch (const YamlValueError& e) {
+      r.add(e.mark, path, e.what());
+    }
+    return out;
+  }
+  convert(node);
+  return out;
+}
+
+// Looks up a parameter key for the study, reporting unknown keys, keys of the other study, and
+// keys given twice (fixed and swept, or swept twice).
+const ParamInfo* claim_key(Reader& r, Parsed& p, const YAML::Node& key_node,
+                           const std::string& path) {
+  const std::string key = key_node.IsScalar() ? key_node.Scalar() : std::string();
+  if (r.duplicate_positions.count(key_node.Mark().pos) > 0) return nullptr;  // reported already
+  try {
+    const ParamInfo& info = detail::lookup_for_study(key, p.study_ok ? p.job.study : "");
+    const auto it = p.origins.find(key);
+    if (it != p.origins.end()) {
+      const bool was_fixed = it->second.path.rfind("fixed.", 0) == 0;
+      r.add(key_node.Mark(), path,
+            quote(key) + (was_fixed ? " is both fixed (" : " is swept twice (also ") +
+                it->second.path + " at line " + std::to_string(it->second.mark.line + 1) +
+                "); give each parameter once");
+      return nullptr;
+    }
+    p.origins.emplace(key, Origin{path, key_node.Mark()});
+    return &info;
+  } catch (const ParamError& e) {
+    r.add(key_node.Mark(), path, e.what());
+    return nullptr;
+  }
+}
+
+void read_fixed(Reader& r, Parsed& p, const YAML::Node& fixed) {
+  if (fixed.IsNull()) return;
+  if (!fixed.IsMap()) {
+    r.add(fixed.Mark(), "fixed", "expected a mapping of parameters (key: value), got " +
+                                     detail::node_kind(fixed));
+    return;
+  }
+  for (const auto& kv : fixed) {
+    const std::string path = "fixed." + kv.first.Scalar();
+    const ParamInfo* info = claim_key(r, p, kv.first, path);
+    if (info == nullptr) continue;
+    if (!detail::is_structured(*info) && (kv.second.IsSequence() || detail::is_range(kv.second))) {
+      r.add(kv.second.Mark(), path,
+            "fixed parameters take one value; move lists and ranges under sweep");
+      continue;
+    }
+    try {
+      p.job.fixed[info->name] = detail::value_from_yaml(*info, kv.second);
+    } catch (const YamlValueError& e) {
+      r.add(e.mark, path, e.what());
+    }
+  }
+}
+
+void read_block_keys(Reader& r, Parsed& p, const YAML::Node& body, const std::string& path,
+                     bool zip, int number) {
+  if (!body.IsMap() || body.size() == 0) {
+    r.add(body.Mark(), path,
+          std::string("expected a non-empty mapping of swept keys, got ") + detail::node_kind(body));
+    return;
+  }
+  SweepDim zip_dim;
+  zip_dim.name = "zip" + std::to_string(number);
+  std::string first_key;
+  for (const auto& kv : body) {
+    const std::string sub = path + "." + kv.first.Scalar();
+    const ParamInfo* info = claim_key(r, p, kv.first, sub);
+    if (info == nullptr) continue;
+    std::vector<ParamValue> values = sweep_values(r, *info, kv.second, sub);
+    if (values.empty()) continue;
+    if (!zip) {
+      p.job.dims.push_back(SweepDim{info->name, {info->name}, {std::move(values)}});
+      continue;
+    }
+    if (!zip_dim.values.empty() && values.size() != zip_dim.size()) {
+      r.add(kv.first.Mark(), sub,
+            "zip lists must have equal lengths: " + first_key + " has " +
+                std::to_string(zip_dim.size()) + " values, " + info->name + " has " +
+                std::to_string(values.size()));
+      continue;
+    }
+    if (first_key.empty()) first_key = info->name;
+    zip_dim.members.push_back(info->name);
+    zip_dim.values.push_back(std::move(values));
+  }
+  if (zip && !zip_dim.members.empty()) p.job.dims.push_back(std::move(zip_dim));
+}
+
+void read_list_block(Reader& r, Parsed& p, const YAML::Node& body, const std::string& path,
+                     int number) {
+  if (!body.IsSequence() || body.size() == 0) {
+    r.add(body.Mark(), path,
+          "expected a non-empty list of cases (each a mapping key: value), got " +
+              detail::node_kind(body));
+    return;
+  }
+  SweepDim dim;
+  dim.name = "list" + std::to_string(number);
+  const YAML::Node first = body[0];
+  if (!first.IsMap() || first.size() == 0) {
+    r.add(first.Mark(), path + "[0]", "expected a mapping key: value, got " + detail::node_kind(first));
+    return;
+  }
+  std::vector<const ParamInfo*> infos;
+  for (const auto& kv : first) {
+    const ParamInfo* info = claim_key(r, p, kv.first, path + "." + kv.first.Scalar());
+    if (info == nullptr) return;
+    infos.push_back(info);
+    dim.members.push_back(info->name);
+  }
+  dim.values.assign(infos.size(), {});
+  bool ok = true;
+  for (std::size_t c = 0; c < body.size(); ++c) {
+    const YAML::Node item = body[c];
+    const std::string ipath = path + "[" + std::to_string(c) + "]";
+    if (!item.IsMap()) {
+      r.add(item.Mark(), ipath, "expected a mapping key: value, got " + detail::node_kind(item));
+      ok = false;
+      continue;
+    }
+    for (const auto& kv : item) {
+      const std::string& key = kv.first.Scalar();
+      if (std::find(dim.members.begin(), dim.members.end(), key) == dim.members.end()) {
+        r.add(kv.first.Mark(), ipath + "." + key,
+              "every case of a list block has the same keys as the first (" + [&] {
+                std::string s;
+                for (const auto& m : dim.members) { if (!s.empty()) s += ", "; s += m; }
+                return s;
+              }() + ")");
+        ok = false;
+      }
+    }
+    for (std::size_t m = 0; m < infos.size(); ++m) {
+      const YAML::Node v = item[dim.members[m]];
+      if (!v) {
+        r.add(item.Mark(), ipath, "missing " + dim.members[m] +
+                                      " (every case of a list block has the same keys as the first)");
+        ok = false;
+        continue;
+      }
+      if (!detail::is_structured(*infos[m]) && !v.IsScalar()) {
+        r.add(v.Mark(), ipath + "." + dim.members[m],
+              "a list block gives one value per key and case, got " + detail::node_kind(v));
+        ok = false;
+        continue;
+      }
+      try {
+        dim.values[m].push_back(detail::value_from_yaml(*infos[m], v));
+      } catch (const YamlValueError& e) {
+        r.add(e.mark, ipath + "." + dim.members[m], e.what());
+        ok = false;
+      }
+    }
+  }
+  if (ok) p.job.dims.push_back(std::move(dim));
+}
+
+void read_sweep(Reader& r, Parsed& p, const YAML::Node& sweep) {
+  if (sweep.IsNull()) return;
+  if (!sweep.IsSequence()) {
+    r.add(sweep.Mark(), "sweep",
+          "expected a list of blocks (- grid: ..., - zip: ..., - list: ...), got " +
+              detail::node_kind(sweep));
+    return;
+  }
+  if (sweep.size() == 0) {
+    r.add(sweep.Mark(), "sweep", "empty list: give at least one block, or remove sweep");
+    return;
+  }
+  int zips = 0, lists = 0;
+  for (std::size_t b = 0; b < sweep.size(); ++b) {
+    const YAML::Node block = sweep[b];
+    const std::string path = "sweep[" + std::to_string(b) + "]";
+    if (!block.IsMap() || block.size() != 1) {
+      r.add(block.Mark(), path, "each block is one of grid:, zip: or list:, got " +
+                                    (block.IsMap() ? std::to_string(block.size()) + " keys"
+                                                   : detail::node_kind(block)));
+      continue;
+    }
+    const auto kv = *block.begin();
+    const std::string kind = kv.first.Scalar();
+    if (kind == "grid") {
+      read_block_keys(r, p, kv.second, path + ".grid", false, 0);
+    } else if (kind == "zip") {
+      read_block_keys(r, p, kv.second, path + ".zip", true, ++zips);
+    } else if (kind == "list") {
+      read_list_block(r, p, kv.second, path + ".list", ++lists);
+    } else {
+      std::string message = "unknown block " + quote(kind) + "; expected grid, zip or list";
+      const std::string guess = detail::closest_match(kind, {"grid", "zip", "list"});
+      if (!guess.empty()) message += " (did you mean " + quote(guess) + "?)";
+      r.add(kv.first.Mark(), path + "." + kind, message);
+    }
+  }
+}
+
+void read_outputs(Reader& r, Parsed& p, const YAML::Node& outputs) {
+  if (!outputs.IsSequence() && !outputs.IsScalar()) {
+    r.add(outputs.Mark(), "outputs", "expected a list of output names, got " + detail::node_kind(outputs));
+    return;
+  }
+  if (outputs.IsSequence() && outputs.size() == 0) {
+    r.add(outputs.Mark(), "outputs", "empty list: name at least one output, or remove outputs");
+    return;
+  }
+  std::vector<std::string> known{"histories"};
+  if (p.study_ok)
+    for (const auto& o : outputs_for(p.job.study)) known.push_back(o.name);
+  std::vector<YAML::Node> items;
+  if (outputs.IsScalar())
+    items.push_back(outputs);
+  else
+    for (const auto& o : outputs) items.push_back(o);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YAML::Node& o = items[i];
+    const std::string path = "outputs[" + std::to_string(i) + "]";
+    if (!o.IsScalar()) {
+      r.add(o.Mark(), path, "expected an output name, got " + detail::node_kind(o));
+      continue;
+    }
+    const std::string& name = o.Scalar();
+    if (p.study_ok && std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string message = "unknown output " + quote(name) + " of a " + p.job.study + " study";
+      const std::string guess = detail::closest_match(name, known);
+      if (!guess.empty()) message += "; did you mean " + quote(guess) + "?";
+      r.add(o.Mark(), path, message);
+      continue;
+    }
+    if (name == "histories") {
+      p.job.histories = true;
+      continue;
+    }
+    if (std::find(p.job.outputs.begin(), p.job.outputs.end(), name) != p.job.outputs.end()) {
+      r.add(o.Mark(), path, "output " + quote(name) + " is listed twice");
+      continue;
+    }
+    p.job.outputs.push_back(name);
+  }
+}
+
+void read_top(Reader& r, Parsed& p, const YAML::Node& root) {
+  const YAML::Mark top;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+    if (std::find(kTopKeys.begin(), kTopKeys.end(), key) != kTopKeys.end()) continue;
+    std::string message = "unknown key " + quote(key) +
+                          "; a job file has guideway, name, study, solver, fixed, sweep, outputs "
+                          "and description";
+    std::string guess = detail::closest_match(key, kTopKeys);
+    if (!guess.empty()) {
+      message += " (did you mean " + quote(guess) + "?)";
+    } else if (find_parameter(key) != nullptr) {
+      message += " (parameters go under fixed: or sweep:)";
+    }
+    r.add(kv.first.Mark(), key, message);
+  }
+  const YAML::Node version = root["guideway"];
+  if (!version)
+    r.add(top, "guideway", "missing: the format version line `guideway: 1` is required");
+  else if (!version.IsScalar() || version.Scalar() != "1")
+    r.add(version.Mark(), "guideway",
+          "expected format version 1, got " + detail::node_kind(version));
+
+  const YAML::Node name = root["name"];
+  if (!name)
+    r.add(top, "name", "missing: a job needs a name (letters, digits, _ . -), which names results/<name>.h5");
+  else if (!name.IsScalar() || !valid_name(name.Scalar()))
+    r.add(name.Mark(), "name",
+          "expected a name of letters, digits, _ . and - (it names results/<name>.h5), got " +
+              detail::node_kind(name));
+  else
+    p.job.name = name.Scalar();
+
+  p.job.study = "response";
+  if (const YAML::Node study = root["study"]) {
+    if (!scalar_is(study, {"response", "design"})) {
+      r.add(study.Mark(), "study", "expected response or design, got " + detail::node_kind(study));
+      p.study_ok = false;
+    } else {
+      p.job.study = study.Scalar();
+    }
+  }
+  p.job.solver = "partial";
+  if (const YAML::Node solver = root["solver"]) {
+    if (!scalar_is(solver, {"partial", "coupled", "auto"}))
+      r.add(solver.Mark(), "solver",
+            "expected partial, coupled or auto, got " + detail::node_kind(solver));
+    else
+      p.job.solver = solver.Scalar();
+  }
+  if (const YAML::Node description = root["description"]) {
+    if (!description.IsScalar() || description.Scalar().find('\n') != std::string::npos)
+      r.add(description.Mark(), "description", "expected one line of text, got " +
+                                                   (description.IsScalar() ? std::string("several lines")
+                                                                           : detail::node_kind(description)));
+  }
+  if (const YAML::Node fixed = root["fixed"]) {
+    p.fixed_mark = fixed.Mark();
+    read_fixed(r, p, fixed);
+  }
+  if (const YAML::Node sweep = root["sweep"]) read_sweep(r, p, sweep);
+  if (const YAML::Node outputs = root["outputs"]) read_outputs(r, p, outputs);
+}
+
+// Completes the cases (defaults, required keys, conflicts) and reports each distinct problem
+// once, at the line of the key it names (or of fixed: for a missing key).
+void check_cases(Reader& r, const Parsed& p) {
+  const Job& job = p.job;
+  const std::size_t n = job.case_count();
+  const std::size_t checked = n <= kMaxCasesChecked ? n : 1;
+  struct Seen {
+    std::size_t first = 0;
+    std::size_t count = 0;
+    std::string key;
+  };
+  std::map<std::string, Seen> seen;  // by key + message
+  std::vector<std::string> order;
+  for (std::size_t i = 0; i < checked; ++i) {
+    const CaseSpec spec = job.case_spec(i);
+    for (const auto& e : parameter_problems(spec.study, spec.solver, spec.params)) {
+      const std::string id = e.key() + "\n" + e.what();
+      auto [it, fresh] = seen.emplace(id, Seen{i, 0, e.key()});
+      if (fresh) order.push_back(id);
+      ++it->second.count;
+    }
+  }
+  for (const auto& id : order) {
+    const Seen& s = seen.at(id);
+    std::string message = id.substr(id.find('\n') + 1);
+    if (checked > 1 && s.count < checked)
+      message += " (in " + std::to_string(s.count) + " of " + std::to_string(checked) +
+                 " cases, the first being case " + std::to_string(s.first) + ")";
+    const auto origin = p.origins.find(s.key);
+    if (origin != p.origins.end()) {
+      r.add(origin->second.mark, origin->second.path, message);
+    } else {
+      const bool missing = message.rfind("missing", 0) == 0;
+      r.add(p.fixed_mark, s.key, message + (missing ? "; add it under fixed: or sweep:" : ""));
+    }
+  }
+}
+
+std::string hash_number(double x) {
+  // 15 significant digits: the same physical value however it was typed ("100 ft" or 30.48,
+  // a range's accumulated steps) hashes the same.
+  if (x == 0.0) x = 0.0;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.15g", x);
+  return buf;
+}
+
+}  // namespace
+
+std::size_t Job::case_count() const {
+  std::size_t n = 1;
+  for (const auto& d : dims) n *= d.size();
+  return n;
+}
+
+std::vector<std::size_t> Job::shape() const {
+  std::vector<std::size_t> s;
+  for (const auto& d : dims) s.push_back(d.size());
+  return s;
+}
+
+std::vector<std::size_t> Job::unravel(std::size_t flat) const {
+  std::vector<std::size_t> index(dims.size());
+  for (std::size_t i = dims.size(); i-- > 0;) {
+    const std::size_t n = dims[i].size();
+    index[i] = n == 0 ? 0 : flat % n;
+    flat = n == 0 ? 0 : flat / n;
+  }
+  return index;
+}
+
+CaseSpec Job::case_spec(std::size_t flat) const {
+  CaseSpec spec;
+  spec.study = study;
+  spec.solver = solver;
+  spec.params = fixed;
+  spec.histories = histories;
+  const std::vector<std::size_t> index = unravel(flat);
+  for (std::size_t d = 0; d < dims.size(); ++d)
+    for (std::size_t m = 0; m < dims[d].members.size(); ++m)
+      spec.params[dims[d].members[m]] = dims[d].values[m][index[d]];
+  return spec;
+}
+
+std::string Job::case_id(std::size_t flat) const { return case_id_of(case_spec(flat)); }
+
+std::string case_id_of(const CaseSpec& spec) {
+  const ParamSet done = complete_parameters(spec.study, spec.solver, spec.params);
+  std::string text = "guideway case 1\nstudy=" + spec.study + "\nsolver=" + spec.solver + "\n";
+  for (const auto& [key, value] : done) {
+    text += key;
+    text += '=';
+    if (const auto* d = std::get_if<double>(&value))
+      text += hash_number(*d);
+    else
+      text += canonical_text(value);
+    text += '\n';
+  }
+  return sha256_hex(text).substr(0, 16);
+}
+
+Job parse_job(const std::string& yaml_text, const std::string& file_label) {
+  Reader r{file_label, {}, {}};
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    r.add(e.mark, "", "malformed YAML: " + e.msg);
+    throw JobError(std::move(r.diags));
+  } catch (const YAML::Exception& e) {
+    r.add(e.mark, "", "cannot read YAML: " + e.msg);
+    throw JobError(std::move(r.diags));
+  }
+  if (!root.IsMap()) {
+    r.add(root.IsNull() ? YAML::Mark() : root.Mark(), "",
+          root.IsNull() ? "empty job file: expected guideway: 1, name, study, fixed, sweep ..."
+                        : "a job file is a mapping (guideway: 1, name: ..., ...), got " +
+                              detail::node_kind(root));
+    throw JobError(std::move(r.diags));
+  }
+  r.find_duplicates(root, "");
+  Parsed p;
+  p.fixed_mark = YAML::Mark();
+  read_top(r, p, root);
+  if (r.diags.empty()) check_cases(r, p);
+  if (!r.diags.empty()) {
+    std::stable_sort(r.diags.begin(), r.diags.end(), [](const auto& a, const auto& b) {
+      return a.line != b.line ? a.line < b.line : a.column < b.column;
+    });
+    throw JobError(std::move(r.diags));
+  }
+  p.job.path = file_label;
+  p.job.yaml_text = yaml_text;
+  p.job.sha256 = sha256_hex(yaml_text);
+  return std::move(p.job);
+}
+
+Job load_job(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw IoError("cannot read job file " + path.string() + ": it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot read job file " + path.string() + ": no such file or no permission");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw IoError("cannot read job file " + path.string());
+  return parse_job(text.str(), path.string());
+}
 
 }  // namespace guideway

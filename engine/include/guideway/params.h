@@ -32,6 +32,7 @@ struct ParamInfo {
   double min = -1e300;
   bool min_inclusive = true;
   double max = 1e300;
+  bool max_inclusive = true;
   // Text keys: allowed names (empty = free text such as a table).
   std::vector<std::string> choices;
 };
@@ -58,12 +59,21 @@ void check_parameter(const ParamInfo& info, const ParamValue& value);
 // required keys and conflicting keys (say Vc together with speed) are ParamErrors.
 ParamSet complete_parameters(std::string_view study, std::string_view solver, const ParamSet& given);
 
+// Every problem of a case at once (the same rules as complete_parameters, which throws the first
+// of them): lets a job file report all its problems together. Empty when the case is valid.
+std::vector<ParamError> parameter_problems(std::string_view study, std::string_view solver,
+                                           const ParamSet& given);
+
 // Converts one value as typed on the command line (`guideway case key=value`) with the same
 // rules as a job file: the text is read as a YAML scalar or flow value ("100 ft", "[90 mph,
 // 120 mph]", "{table: [[2 Hz, 0.04 g]]}"). Throws ParamError naming the key.
 ParamValue parse_parameter_value(std::string_view key, const std::string& text);
 
-// Canonical text of a value, stable across runs and platforms (doubles with 17 digits).
+// Canonical text of a value, stable across runs and platforms (doubles with 17 digits, -0 as 0).
+// Structured values (check_speeds, comfort and section tables, section families) are stored as
+// canonical JSON text with SI numbers, e.g. check_speeds "[40.2336,44.704]", comfort
+// {"table":[[2,0.392266],...]} (Hz, m/s^2), section {"table":[[h,I,a],...]} (m, m^4, m^2) or
+// {"family":"box","web":0.25,...} (lengths in m); names stay plain ("twin_i_beam").
 std::string canonical_text(const ParamValue& value);
 
 // Accessors that throw ParamError when the key is missing or of the other type.
