@@ -1,16 +1,151 @@
-// `guideway case`: placeholder until its issue lands; says so and exits 2.
+// `guideway case KEY=VALUE... [--json]`: one case from the command line.
+#include <iomanip>
 #include <iostream>
+#include <memory>
+#include <set>
+#include <sstream>
 
 #include "commands.h"
 #include "guideway/errors.h"
+#include "guideway/params.h"
+#include "guideway/study.h"
+#include "json_out.h"
 
 namespace guideway::cli {
+namespace {
+
+struct CaseOptions {
+  std::vector<std::string> assignments;
+  bool json = false;
+  bool histories = false;
+};
+
+CaseSpec parse_assignments(const std::vector<std::string>& assignments) {
+  CaseSpec spec;
+  std::set<std::string> seen;
+  for (const std::string& a : assignments) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("expected KEY=VALUE, got '" + a + "' (for example Vc=0.66 or speed=\"150 mph\")");
+    const std::string key = a.substr(0, eq), value = a.substr(eq + 1);
+    if (!seen.insert(key).second) throw ParamError(key, key + " is given twice");
+    if (key == "study") {
+      if (value != "response" && value != "design")
+        throw ParamError("study", "study must be response or design, got '" + value + "'");
+      spec.study = value;
+    } else if (key == "solver") {
+      if (value != "partial" && value != "coupled" && value != "auto")
+        throw ParamError("solver", "solver must be partial, coupled or auto, got '" + value + "'");
+      spec.solver = value;
+    } else {
+      spec.params[key] = parse_parameter_value(key, value);
+    }
+  }
+  return spec;
+}
+
+void print_json(const CaseSpec& spec, const ParamSet& completed, const CaseResult& r) {
+  std::ostream& out = std::cout;
+  out << "{\"params\": {";
+  bool first = true;
+  for (const auto& [key, value] : completed) {
+    if (!first) out << ", ";
+    first = false;
+    json_string(out, key);
+    out << ": ";
+    if (const double* d = std::get_if<double>(&value)) json_number(out, *d);
+    else json_string(out, std::get<std::string>(value));
+  }
+  out << "}, \"study\": ";
+  json_string(out, spec.study);
+  out << ", \"solver\": ";
+  json_string(out, r.solver_used.empty() ? spec.solver : r.solver_used);
+  out << ", \"status\": " << (r.status == CaseStatus::Done ? "\"done\"" : "\"failed\"");
+  out << ", \"error\": ";
+  if (r.error.empty()) out << "null";
+  else json_string(out, r.error);
+  out << ", \"outputs\": {";
+  first = true;
+  for (const OutputInfo& info : outputs_for(spec.study)) {
+    const auto it = r.outputs.find(info.name);
+    if (it == r.outputs.end()) continue;
+    if (!first) out << ", ";
+    first = false;
+    json_string(out, info.name);
+    out << ": ";
+    if (info.trailing == Trailing::None && it->second.size() == 1) json_number(out, it->second[0]);
+    else json_numbers(out, it->second);
+  }
+  for (const auto& [name, values] : r.outputs) {  // extras beyond the catalogue
+    bool listed = false;
+    for (const OutputInfo& info : outputs_for(spec.study)) listed = listed || info.name == name;
+    if (listed) continue;
+    out << (first ? "" : ", ");
+    first = false;
+    json_string(out, name);
+    out << ": ";
+    if (values.size() == 1) json_number(out, values[0]);
+    else json_numbers(out, values);
+  }
+  out << "}";
+  if (!r.histories.empty()) {
+    out << ", \"histories\": {";
+    first = true;
+    for (const auto& [name, values] : r.histories) {
+      if (!first) out << ", ";
+      first = false;
+      json_string(out, name);
+      out << ": ";
+      json_numbers(out, values);
+    }
+    out << "}";
+  }
+  out << "}\n";
+}
+
+void print_text(const CaseSpec& spec, const CaseResult& r) {
+  std::ostream& out = std::cout;
+  out << "study " << spec.study << ", solver " << (r.solver_used.empty() ? spec.solver : r.solver_used)
+      << ": " << (r.status == CaseStatus::Done ? "done" : "failed") << "\n";
+  if (!r.error.empty()) out << "error: " << r.error << "\n";
+  for (const OutputInfo& info : outputs_for(spec.study)) {
+    const auto it = r.outputs.find(info.name);
+    if (it == r.outputs.end()) continue;
+    out << "  " << std::left << std::setw(20) << info.name;
+    for (double v : it->second) out << " " << std::setw(11) << std::setprecision(6) << v;
+    out << "  [" << info.units << "] " << info.long_name << "\n";
+  }
+}
+
+}  // namespace
 
 CLI::App* add_case_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand("case", "(not available in this build)");
-  action = [] {
-    std::cerr << "error: 'guideway case' is not available in this build\n";
-    return kExitUsage;
+  auto opts = std::make_shared<CaseOptions>();
+  auto* sub = app.add_subcommand(
+      "case",
+      "Run one case given as KEY=VALUE pairs and print its outputs.\n"
+      "Keys are the job-file parameters (see docs/job-files.md); `study=` (response | design) and\n"
+      "`solver=` (partial | coupled | auto) are keys too. Dimensional values take units.\n\n"
+      "Examples:\n"
+      "  guideway case k=3 Vc=0.66 La=0.5 Lp=0.3 Omega=1.667 --json\n"
+      "  guideway case k=3 span_length=\"100 ft\" speed=\"150 mph\" EI=\"9.5e12 lb*in^2\" \\\n"
+      "                mass_per_length=\"2.6 slug/ft\" fv=\"2 Hz\" weight=\"80000 lb\"\n"
+      "  guideway case study=design weight=\"80000 lb\" speed=\"150 mph\" span_length=\"100 ft\" \\\n"
+      "                k=3 pad_length=\"30 ft\" attachment_length=\"50 ft\" fv=\"2 Hz\"\n\n"
+      "Exit codes: 0 done, 1 the case failed (its message is printed), 2 bad key or value.");
+  sub->add_option("assignments", opts->assignments, "KEY=VALUE pairs")->required();
+  sub->add_flag("--json", opts->json,
+                "print one JSON object {params, solver, status, error, outputs} on stdout");
+  sub->add_flag("--histories", opts->histories, "also compute and print time histories (with --json)");
+  action = [opts] {
+    CaseSpec spec = parse_assignments(opts->assignments);
+    spec.histories = opts->histories;
+    // Bad keys and values are usage errors (exit 2), before anything runs.
+    const ParamSet completed = complete_parameters(spec.study, spec.solver, spec.params);
+    const CaseResult r = run_case(spec);
+    if (opts->json) print_json(spec, completed, r);
+    else print_text(spec, r);
+    return r.status == CaseStatus::Done ? kExitOk : kExitCasesFailed;
   };
   return sub;
 }

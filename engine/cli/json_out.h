@@ -1,7 +1,8 @@
-// Minimal JSON writing for the CLI's --json outputs (numbers with 17 significant digits, NaN and
+// Minimal JSON writing for the CLI's --json outputs (numbers in the shortest form that reads back exactly, NaN and
 // infinities as null, strings escaped).
 #pragma once
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -38,9 +39,9 @@ inline void json_number(std::ostream& out, double v) {
     out << "null";
     return;
   }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  out << buf;
+  char buf[32];  // shortest text that reads back to the same double
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out << std::string_view(buf, static_cast<std::size_t>(res.ptr - buf));
 }
 
 inline void json_numbers(std::ostream& out, const std::vector<double>& v) {

@@ -1,0 +1,227 @@
+// One case from canonical parameters to outputs (study.h): converts the dimensional description
+// of a guideway and vehicle to the report's nondimensional groups (seed Table 2.1), chooses the
+// solver, and turns every failure into a recorded result.
+#include "guideway/study.h"
+
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "guideway/constant_force.h"
+#include "guideway/units.h"
+
+namespace guideway {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const std::vector<OutputInfo> kResponseOutputs = {
+    {"Ym", "1", "maximum mid-span deflection over spans and time, in y*", Trailing::None},
+    {"Mtm", "1", "maximum mid-span moment over spans and time, in 2 W l_s / pi^2", Trailing::None},
+    {"Ym_span", "1", "maximum mid-span deflection of each span, in y*", Trailing::Span},
+    {"Mtm_span", "1", "maximum mid-span moment of each span, in 2 W l_s / pi^2", Trailing::Span},
+    {"af", "1", "front pad deflection Fourier cosine coefficient, in y*", Trailing::Harmonic},
+    {"bf", "1", "front pad deflection Fourier sine coefficient, in y*", Trailing::Harmonic},
+    {"ar", "1", "rear pad deflection Fourier cosine coefficient, in y*", Trailing::Harmonic},
+    {"br", "1", "rear pad deflection Fourier sine coefficient, in y*", Trailing::Harmonic},
+    {"rms_front", "1", "rms front body acceleration per harmonic, in omega_v^2 y*", Trailing::Harmonic},
+    {"rms_rear", "1", "rms rear body acceleration per harmonic, in omega_v^2 y*", Trailing::Harmonic},
+    {"freq_ratio", "1", "harmonic frequency over vehicle frequency, omega_i / omega_v", Trailing::Harmonic},
+    {"peak_accel_front", "1", "peak front body acceleration, in omega_v^2 y*", Trailing::None},
+    {"peak_accel_rear", "1", "peak rear body acceleration, in omega_v^2 y*", Trailing::None},
+    {"peak_accel_front_g", "1", "peak front body acceleration, in g", Trailing::None},
+    {"peak_accel_rear_g", "1", "peak rear body acceleration, in g", Trailing::None},
+    {"force_variation", "1", "max |P/W - 1/2| / (1/2) of the suspension forces", Trailing::None},
+    {"Yof_max", "1", "largest downward front pad deflection, in y*", Trailing::None},
+    {"Yor_max", "1", "largest downward rear pad deflection, in y*", Trailing::None},
+};
+
+const std::vector<OutputInfo> kDesignOutputs = {
+    {"EI", "N m^2", "flexural rigidity of the span", Trailing::None},
+    {"I", "m^4", "second moment of area of the span section", Trailing::None},
+    {"area", "m^2", "cross-section area of the span", Trailing::None},
+    {"height", "m", "overall section height", Trailing::None},
+    {"f1", "Hz", "first natural frequency of the span, f*", Trailing::None},
+    {"Vc", "1", "crossing frequency ratio v / (l_s f*) of the design", Trailing::None},
+    {"ym", "m", "maximum dynamic mid-span deflection", Trailing::None},
+    {"deflection_ratio", "1", "maximum mid-span deflection over span length", Trailing::None},
+    {"stress", "Pa", "maximum dynamic bending stress at the extreme fibre", Trailing::None},
+    {"concrete_per_length", "m^3/m", "span material volume per guideway length", Trailing::None},
+    {"limiting_frequency", "Hz", "frequency of the harmonic that limits comfort", Trailing::None},
+    {"limiting_harmonic", "1", "index of the limiting harmonic", Trailing::None},
+    {"comfort_ratio", "1", "largest rms acceleration over its permissible level", Trailing::None},
+    {"iterations", "1", "iterations of the crossing-frequency root finder", Trailing::None},
+    {"converged", "1", "1 when the design iteration converged", Trailing::None},
+};
+
+// The guideway span's stiffness and mass per length, when the case describes them.
+struct SpanProperties {
+  double EI = 0, rho_a = 0;
+  bool known = false;
+  double first_frequency(double span_length) const {  // f* of seed eq. 2.3
+    return kPi / (2.0 * span_length * span_length) * std::sqrt(EI / rho_a);
+  }
+};
+
+SpanProperties span_properties(const ParamSet& p) {
+  SpanProperties s;
+  if (auto ei = find_number(p, "EI")) {
+    s.EI = *ei;
+    s.rho_a = get_number(p, "mass_per_length");
+    s.known = true;
+  } else if (find_number(p, "height")) {
+    throw ParamError("height",
+                     "a guideway given by its height needs the section families of the design "
+                     "study, which this build does not have; give EI and mass_per_length");
+  }
+  return s;
+}
+
+// Dimensional inputs of a response study -> the nondimensional problem.
+PartialProblem response_problem(const ParamSet& p) {
+  PartialProblem q;
+  q.k = get_int(p, "k");
+  q.modes = get_int(p, "modes");
+  q.harmonics = get_int(p, "harmonics");
+  q.steps_per_span = get_int(p, "steps_per_span");
+  q.xi_m = get_number(p, "xi_m");
+  q.camber = get_number(p, "camber");
+  q.vehicle = {get_number(p, "K"), get_number(p, "Mu"), get_number(p, "Iv"), get_number(p, "xi_v")};
+  if (auto frame = p.find("frame"); frame != p.end() && std::get<std::string>(frame->second) == "rear")
+    q.frame = FourierFrame::RearPad;
+
+  const SpanProperties span = span_properties(p);
+  const std::optional<double> length = find_number(p, "span_length");
+  auto need_span = [&](const char* key) {
+    if (!length || !span.known)
+      throw ParamError(key, std::string(key) +
+                                " needs the span: give span_length and EI + mass_per_length");
+  };
+  if (auto vc = find_number(p, "Vc")) {
+    q.Vc = *vc;
+  } else {
+    need_span("speed");
+    q.Vc = get_number(p, "speed") / (*length * span.first_frequency(*length));
+  }
+  if (auto la = find_number(p, "La")) q.La = *la;
+  else if (auto a = find_number(p, "attachment_length")) {
+    if (!length) throw ParamError("attachment_length", "attachment_length needs span_length");
+    q.La = *a / *length;
+  }
+  if (auto lp = find_number(p, "Lp")) q.Lp = *lp;
+  else if (auto l = find_number(p, "pad_length")) {
+    if (!length) throw ParamError("pad_length", "pad_length needs span_length");
+    q.Lp = *l / *length;
+  }
+  if (auto omega = find_number(p, "Omega")) q.Omega = *omega;
+  else if (auto fv = find_number(p, "fv")) {
+    need_span("fv");
+    q.Omega = span.first_frequency(*length) / *fv;
+  }
+  if (auto m = find_number(p, "M")) q.M = *m;
+  else if (auto w = find_number(p, "weight")) {
+    need_span("weight");
+    q.M = *w / (kStandardGravity * span.rho_a * *length);
+  }
+  return q;
+}
+
+void put(CaseResult& r, const std::string& name, double v) { r.outputs[name] = {v}; }
+
+void put_partial(CaseResult& r, const PartialResult& s) {
+  put(r, "Ym", s.Ym);
+  put(r, "Mtm", s.Mtm);
+  r.outputs["Ym_span"] = s.Ym_span;
+  r.outputs["Mtm_span"] = s.Mtm_span;
+  r.outputs["af"] = s.af;
+  r.outputs["bf"] = s.bf;
+  r.outputs["ar"] = s.ar;
+  r.outputs["br"] = s.br;
+  put(r, "Yof_max", s.Yof_max);
+  put(r, "Yor_max", s.Yor_max);
+  const std::size_t H = s.af.size();
+  r.outputs["freq_ratio"] = s.has_vehicle ? s.freq_ratio : std::vector<double>(H, kNaN);
+  r.outputs["rms_front"] = s.has_vehicle ? s.rms_front : std::vector<double>(H, kNaN);
+  r.outputs["rms_rear"] = s.has_vehicle ? s.rms_rear : std::vector<double>(H, kNaN);
+  put(r, "peak_accel_front", s.has_vehicle ? s.peak_accel_front : kNaN);
+  put(r, "peak_accel_rear", s.has_vehicle ? s.peak_accel_rear : kNaN);
+  const bool g = s.has_vehicle && s.has_mass_ratio;
+  put(r, "peak_accel_front_g", g ? s.peak_accel_front_g : kNaN);
+  put(r, "peak_accel_rear_g", g ? s.peak_accel_rear_g : kNaN);
+  put(r, "force_variation", g ? s.force_variation : kNaN);
+}
+
+void put_partial_histories(CaseResult& r, const PartialResult& s, int k) {
+  r.histories["s"] = s.s;
+  r.histories["Yof"] = s.Yof;
+  r.histories["Yor"] = s.Yor;
+  if (!s.accel_front.empty()) {
+    r.histories["accel_front"] = s.accel_front;
+    r.histories["accel_rear"] = s.accel_rear;
+  }
+  r.histories["passage_s"] = s.passage_s;
+  const std::size_t n = s.passage_s.size();
+  for (int i = 0; i < k; ++i)
+    r.histories["midspan_deflection_span" + std::to_string(i + 1)] =
+        std::vector<double>(s.midspan_deflection.begin() + static_cast<long>(i * n),
+                            s.midspan_deflection.begin() + static_cast<long>((i + 1) * n));
+}
+
+CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
+  PartialProblem q = response_problem(p);
+  q.histories = spec.histories;
+  CaseResult r;
+  if (spec.solver == "coupled")
+    throw std::runtime_error("the fully coupled solver is not available in this build");
+  if (spec.solver == "auto" && !q.M)
+    throw ParamError("M", "solver auto estimates the suspension force variation, which needs the "
+                          "mass ratio: give M (or weight with the span's mass per length)");
+  const PartialResult s = solve_partial(q);
+  if (spec.solver == "auto" && s.force_variation > get_number(p, "force_threshold"))
+    throw std::runtime_error("estimated force variation " + std::to_string(s.force_variation) +
+                             " exceeds force_threshold, and the fully coupled solver is not "
+                             "available in this build");
+  put_partial(r, s);
+  if (spec.histories) put_partial_histories(r, s, q.k);
+  r.solver_used = "partial";
+  return r;
+}
+
+}  // namespace
+
+const std::vector<OutputInfo>& outputs_for(std::string_view study) {
+  if (study == "design") return kDesignOutputs;
+  return kResponseOutputs;
+}
+
+CaseResult run_case(const CaseSpec& spec) {
+  try {
+    const ParamSet p = complete_parameters(spec.study, spec.solver, spec.params);
+    CaseResult r;
+    if (spec.study == "response") r = run_response(spec, p);
+    else if (spec.study == "design")
+      throw std::runtime_error("design studies are not available in this build");
+    else
+      throw ParamError("study", "study must be response or design, got '" + spec.study + "'");
+    r.status = CaseStatus::Done;
+    for (const auto& [name, values] : r.outputs)
+      for (double v : values)
+        if (std::isinf(v)) throw std::runtime_error("output " + name + " is not finite");
+    return r;
+  } catch (const ParamError& e) {
+    CaseResult r;
+    r.status = CaseStatus::Failed;
+    r.error = e.key() + ": " + e.what();
+    return r;
+  } catch (const std::exception& e) {
+    CaseResult r;
+    r.status = CaseStatus::Failed;
+    r.error = e.what();
+    return r;
+  }
+}
+
+}  // namespace guideway
