@@ -239,8 +239,8 @@ double BeamModes::pad_average(int m, double Xc, double Lp) const {
 
 // ---------------------------------------------------------------------------------------------
 
-ShapeSampler::ShapeSampler(const BeamModes& modes, double x0, double dx)
-    : modes_(modes), x0_(x0), dx_(dx) {
+ShapeSampler::ShapeSampler(const BeamModes& modes, double x0, double dx, Outputs outputs)
+    : modes_(modes), outputs_(outputs), x0_(x0), dx_(dx) {
   const int n = modes.size();
   basis_.resize(n);
   step_.resize(n);
@@ -287,13 +287,15 @@ void ShapeSampler::evaluate_exact() {
 }
 
 void ShapeSampler::update_outputs() {
-  for (int m = 0; m < modes_.size(); ++m) {
-    const auto& mode = modes_.mode(m);
-    const auto& c = mode.coef[span_];
-    const auto& b = basis_[m];
-    shape_[m] = dot(c, b);
-    integral_[m] = mode.integral_start[span_] + span_integral(c, b, mode.lambda, mode.exp_neg_lambda);
-  }
+  const int n = modes_.size();
+  if (outputs_ & kShape)
+    for (int m = 0; m < n; ++m) shape_[m] = dot(modes_.mode(m).coef[span_], basis_[m]);
+  if (outputs_ & kIntegral)
+    for (int m = 0; m < n; ++m) {
+      const auto& mode = modes_.mode(m);
+      integral_[m] = mode.integral_start[span_] +
+                     span_integral(mode.coef[span_], basis_[m], mode.lambda, mode.exp_neg_lambda);
+    }
 }
 
 }  // namespace guideway

@@ -132,9 +132,9 @@ PartialResult solve_partial(const BeamModes& modes, const PartialProblem& p) {
   const bool pads = p.Lp > 0;
   if (pads) {
     for (double off : {0.5 * p.Lp, -0.5 * p.Lp, -p.La + 0.5 * p.Lp, -p.La - 0.5 * p.Lp})
-      edges.emplace_back(modes, x_first + off, h);
+      edges.emplace_back(modes, x_first + off, h, ShapeSampler::kIntegral);
   } else {
-    for (double off : {0.0, -p.La}) edges.emplace_back(modes, x_first + off, h);
+    for (double off : {0.0, -p.La}) edges.emplace_back(modes, x_first + off, h, ShapeSampler::kShape);
   }
   std::vector<double> force(nm), force_next(nm);
   auto evaluate_force = [&](std::vector<double>& f) {
@@ -200,7 +200,7 @@ PartialResult solve_partial(const BeamModes& modes, const PartialProblem& p) {
   // Steady deflections at the pad mid-points on the endless chain, front position s in [0, k).
   const long period = static_cast<long>(k) * N;
   std::vector<double> yof(period), yor(period);
-  ShapeSampler front(modes, 0.0, h), rear(modes, -p.La, h);
+  ShapeSampler front(modes, 0.0, h, ShapeSampler::kShape), rear(modes, -p.La, h, ShapeSampler::kShape);
   for (long j = 0; j < period; ++j) {
     front.seek(j);
     const double* af = &alpha[static_cast<std::size_t>(j - n_start) * nm];
@@ -283,7 +283,8 @@ PartialResult solve_partial(const BeamModes& modes, const PartialProblem& p) {
       frc_f[i - 1] = (heave + pitch + p.vehicle.Mu * uf) * scale;
       frc_r[i - 1] = (heave - pitch + p.vehicle.Mu * ur) * scale;
     }
-    const long P = std::max<long>(period, 32L * H);
+    // Peaks from 32 samples per period of the highest harmonic, refined by a parabola.
+    const long P = std::max<long>(64, 32L * H);
     const std::vector<double> hf = harmonic_series(acc_f, P), hr = harmonic_series(acc_r, P);
     r.peak_accel_front = peak_magnitude(hf.data(), P);
     r.peak_accel_rear = peak_magnitude(hr.data(), P);

@@ -65,7 +65,8 @@ double clamped_clamped_root(int band);
 // trigonometric or hyperbolic function. Values outside [0, k] follow shape() / integral().
 class ShapeSampler {
  public:
-  ShapeSampler(const BeamModes& modes, double x0, double dx);
+  enum Outputs : unsigned { kShape = 1u, kIntegral = 2u, kBoth = 3u };
+  ShapeSampler(const BeamModes& modes, double x0, double dx, Outputs outputs = kBoth);
   // Moves to point n (must be the next point, or any point: a jump re-evaluates exactly).
   void seek(long n);
   void next() { seek(index_ + 1); }
@@ -78,6 +79,7 @@ class ShapeSampler {
   void evaluate_exact();
   void update_outputs();
   const BeamModes& modes_;
+  Outputs outputs_;
   double x0_, dx_, x_ = 0;
   long index_ = -1;
   int span_ = -2;  // span index of x (-1 before the unit, k after it)
