@@ -1,0 +1,97 @@
+// The fully coupled vehicle-guideway simulation: seed Chapter 2, Appendix C, physics.md section 5.
+//
+// The two-dimensional vehicle (body heave Y_c and pitch Z, attachment points Y_2f,r = Y_c +/- Z,
+// unsprung masses Y_1f,r; coordinates from static equilibrium on a rigid level guideway, in y*)
+// travels at constant speed along an endless chain of identical k-span units. Time tau = omega* t;
+// the front pad mid-point is at s = Vc tau / (2 pi) spans, the rear one at s - La. Per suspension p:
+//     F_p   = (Y_2p - Y_1p) / (2 Omega^2) + (xi_v / Omega)(Y_2p' - Y_1p')
+//     Y_c'' = -(F_f + F_r),   (Iv/3) Z'' = -(F_f - F_r)
+//     (Mu/2) Y_1p'' = F_p - (K / (2 Omega^2)) (Y_1p - Y_g,p)
+//     P_p / W = 1/2 - [K M / (Omega^2 (1 + Mu))] (Y_1p - Y_g,p)
+// With Mu = 0 the unsprung mass drops out: the stroke e_p = Y_2p - Y_1p is a first-order state
+// (xi_v > 0) or algebraic, e_p = K (Y_2p - Y_g,p) / (1 + K) (xi_v = 0).
+// Guideway: every unit under the vehicle integrates its modal equations
+//     a_m'' + 2 xi_m w_m a_m' + w_m^2 a_m = -1/2 sum_p (P_p/W) psi_m(X_p),   w_m = (lambda_m/pi)^2
+// (psi = average of phi_m over the part of pad p on that unit, divided by the whole pad length),
+// starting at rest when the front pad's leading edge reaches it; the vehicle senses
+//     Y_g,p = sum_units sum_m a_m phi_m(X_p) + camber (1 - cos 2 pi X_p) / 2
+// at the pad mid-points. Before s = 0 the vehicle rolls on a rigid, level approach.
+// Integration: classical RK4 (integrator.h) on a grid aligned with the unit joints. Crossings are
+// counted from s = n k; the steady state is reached when the vehicle state at the start of two
+// successive units agrees to steady_tol (relative to its largest component over the crossing).
+// Outputs come from the last (steady) crossing.
+// Units: deflections in y*, moments in 2 W l_s / pi^2, accelerations in omega_v^2 y* (= Omega^2
+// Y'') and in g (= 2 M Y''), forces as P/W.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "guideway/beam_modes.h"
+#include "guideway/vehicle.h"
+
+namespace guideway {
+
+struct CoupledProblem {
+  int k = 1;            // spans per unit
+  int modes = 0;        // modes per unit (0 = k)
+  double Vc = 0.5;      // crossing frequency ratio v / (l_s f*)
+  double La = 0.0;      // l_a / l_s
+  double Lp = 0.0;      // l_p / l_s
+  double xi_m = 0.0;    // modal damping ratio of every mode
+  double camber = 0.0;  // cosine camber amplitude per span, in y* (upward)
+  int harmonics = 0;    // Fourier terms (0 = 2k)
+  // Grid steps per span; refined automatically (by an integer factor) when the fastest system
+  // eigenvalue |lambda| would exceed 0.5 / h.
+  int steps_per_span = 256;
+  VehicleParams vehicle;
+  std::optional<double> Omega;  // f* / f_v, required
+  std::optional<double> M;      // (m_v + m_u) / (rho a l_s), required
+  double steady_tol = 1e-5;     // relative agreement of successive crossings
+  int max_crossings = 60;       // crossings (units passed) before giving up
+  bool histories = false;
+  // If false (default) solve_coupled throws CoupledNotConverged when the steady state is not
+  // reached; if true it returns the last crossing with converged = false and a message.
+  bool allow_unconverged = false;
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+// The steady state was not reached within max_crossings (a failed case, not a crash).
+class CoupledNotConverged : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CoupledResult {
+  // Guideway, over the units under the vehicle during the steady crossing (together they cover
+  // one unit's whole time under the vehicle).
+  double Ym = 0, Mtm = 0;
+  std::vector<double> Ym_span, Mtm_span;
+  // Guideway (with camber) under the pad mid-points, steady crossing, s in [0, k).
+  double Yof_max = 0, Yor_max = 0;  // largest downward deflection (positive number)
+  double af0 = 0, ar0 = 0;
+  std::vector<double> af, bf, ar, br;  // harmonics 1..n, common frame (front pad position)
+  // Body at the attachment points.
+  std::vector<double> freq_ratio;                      // w_hat_i = i Vc Omega / k
+  std::vector<double> rms_front, rms_rear;             // per harmonic, omega_v^2 y*
+  double peak_accel_front = 0, peak_accel_rear = 0;    // omega_v^2 y*
+  double peak_accel_front_g = 0, peak_accel_rear_g = 0;  // g
+  // Suspension forces on the guideway, P/W.
+  double force_variation = 0;  // max |P_p/W - 1/2| / (1/2) over both pads, simulated
+  double force_front_min = 0, force_front_max = 0, force_rear_min = 0, force_rear_max = 0;
+  // Convergence.
+  int crossings = 0;       // unit crossings simulated (the last one is the reported one)
+  bool converged = false;
+  double steady_change = 0;  // relative change of the vehicle state over the last crossing
+  std::string message;       // why it did not converge
+  int steps_per_span = 0;    // grid actually used
+  // Histories of the steady crossing (when asked), at s = 0 .. k - ds.
+  std::vector<double> s, Yof, Yor, accel_front, accel_rear, force_front, force_rear;
+};
+
+CoupledResult solve_coupled(const BeamModes& modes, const CoupledProblem& problem);
+CoupledResult solve_coupled(const CoupledProblem& problem);  // builds the modes
+
+}  // namespace guideway

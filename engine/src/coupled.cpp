@@ -1,0 +1,549 @@
+// The fully coupled solver: coupled.h (seed Chapter 2, Appendix C; physics.md section 5).
+#include "guideway/coupled.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "guideway/integrator.h"
+
+namespace guideway {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Largest |v| of a sampled series, refined by a parabola through the samples around the peak
+// (the same estimate the partially coupled solver uses, so the two compare like with like).
+double peak_magnitude(const std::vector<double>& v) {
+  const long n = static_cast<long>(v.size());
+  long best = 0;
+  double vmax = -1;
+  for (long i = 0; i < n; ++i) {
+    const double a = std::abs(v[i]);
+    if (a > vmax) {
+      vmax = a;
+      best = i;
+    }
+  }
+  if (best > 0 && best < n - 1) {
+    const double y0 = std::abs(v[best - 1]), y2 = std::abs(v[best + 1]);
+    const double curv = y0 - 2.0 * vmax + y2;
+    if (curv < 0) vmax -= (y0 - y2) * (y0 - y2) / (8.0 * curv);
+  }
+  return vmax;
+}
+
+double camber_at(double amplitude, double X) {
+  // Cosine camber per span, zero over the piers; the approach (X < 0) is rigid and level.
+  return (amplitude == 0.0 || X < 0.0) ? 0.0 : amplitude * 0.5 * (1.0 - std::cos(2.0 * kPi * X));
+}
+
+// Equally spaced points X(n) = X0 + n dx on the chain, with every mode's shape and antiderivative
+// on the unit the point lies on (unit u covers [u k, (u + 1) k)).
+class PointTrack {
+ public:
+  PointTrack(const BeamModes& modes, double X0, double dx) : modes_(modes), X0_(X0), dx_(dx) {}
+  void seek(long n) {
+    if (sampler_ && n == index_) return;
+    const double k = modes_.spans();
+    const long u = static_cast<long>(std::floor((X0_ + static_cast<double>(n) * dx_) / k));
+    if (!sampler_ || u != unit_) {
+      unit_ = u;
+      sampler_.emplace(modes_, X0_ - static_cast<double>(u) * k, dx_);
+    }
+    sampler_->seek(n);
+    index_ = n;
+  }
+  long unit() const { return unit_; }
+  double position(long n) const { return X0_ + static_cast<double>(n) * dx_; }
+  const std::vector<double>& shape() const { return sampler_->shape(); }
+  const std::vector<double>& integral() const { return sampler_->integral(); }
+
+ private:
+  const BeamModes& modes_;
+  double X0_, dx_;
+  long unit_ = 0, index_ = -1;
+  std::optional<ShapeSampler> sampler_;
+};
+
+// The vehicle and the units under it as one second-order system (integrator.h). Coordinates:
+// [Y_c, Z, (Y_1f, Y_1r if Mu > 0), unit slots x modes]; first-order states: the strokes e_f, e_r
+// of a massless suspension with a damper (Mu = 0, xi_v > 0). Units live in a ring of slots
+// (slot = unit mod slots) and are zeroed when a new unit takes a slot: each unit starts at rest.
+class CoupledSystem final : public SecondOrderSystem {
+ public:
+  CoupledSystem(const BeamModes& modes, const CoupledProblem& p, double s_start, double ds)
+      : modes_(modes),
+        nm_(modes.size()),
+        k_(p.k),
+        Omega_(*p.Omega),
+        K_(p.vehicle.K),
+        Mu_(p.vehicle.Mu),
+        xi_v_(p.vehicle.xi_v),
+        Iv_(p.vehicle.Iv),
+        xi_m_(p.xi_m),
+        Lp_(p.Lp),
+        camber_(p.camber),
+        force_gain_(p.vehicle.K * *p.M / (*p.Omega * *p.Omega * (1.0 + p.vehicle.Mu))),
+        spring_(1.0 / (2.0 * *p.Omega * *p.Omega)),
+        pads_(p.Lp > 0),
+        slots_(static_cast<int>(std::floor((p.La + p.Lp + ds) / p.k)) + 2),
+        nveh_(p.vehicle.Mu > 0 ? 4 : 2),
+        nz_(p.vehicle.Mu == 0 && p.vehicle.xi_v > 0 ? 2 : 0) {
+    const double dxh = 0.5 * ds;  // geometry is needed at half steps (RK4 mid stages)
+    const double offsets[2] = {0.0, -p.La};
+    for (int pad = 0; pad < 2; ++pad) {
+      const double x0 = s_start + offsets[pad];
+      mid_.emplace_back(modes, x0, dxh);
+      if (pads_) {
+        lead_.emplace_back(modes, x0 + 0.5 * p.Lp, dxh);
+        trail_.emplace_back(modes, x0 - 0.5 * p.Lp, dxh);
+      }
+    }
+    w_.resize(nm_);
+    full_.resize(nm_);
+    for (int m = 0; m < nm_; ++m) {
+      w_[m] = modes.mode(m).frequency_ratio;
+      full_[m] = modes.integral(m, static_cast<double>(k_));
+    }
+    slot_unit_.assign(slots_, -1);
+    slot_active_.assign(slots_, 0);
+    const std::size_t g = static_cast<std::size_t>(2 * slots_ * nm_);
+    for (auto& geo : geo_) {
+      geo.phi.assign(g, 0.0);
+      geo.psi.assign(g, 0.0);
+    }
+  }
+
+  int coordinates() const override { return nveh_ + slots_ * nm_; }
+  int first_order_states() const override { return nz_; }
+  int vehicle_coordinates() const { return nveh_; }
+  int slots() const { return slots_; }
+  int slot_offset(int slot) const { return nveh_ + slot * nm_; }
+  long slot_unit(int slot) const { return slot_unit_[slot]; }
+  bool slot_active(int slot) const { return slot_active_[slot] != 0; }
+
+  // Before the step from grid point i to i + 1 (half-step points 2i .. 2i + 2): brings the units
+  // that any pad touches during the step into the ring (at rest if new) and evaluates the pad
+  // geometry at the three stage positions.
+  void prepare_step(long i, double h, std::vector<double>& y) {
+    half_h_ = 0.5 * h;
+    half0_ = 2 * i;
+    const long n0 = 2 * i, n2 = 2 * i + 2;
+    const double k = k_;
+    const double rear_trail = mid_[1].position(n0) - 0.5 * Lp_;
+    const double front_lead = mid_[0].position(n2) + 0.5 * Lp_;
+    const long u_lo = std::max(0L, static_cast<long>(std::floor(rear_trail / k)));
+    const long u_hi = static_cast<long>(std::floor(front_lead / k));
+    const int n = coordinates();
+    std::fill(slot_active_.begin(), slot_active_.end(), 0);
+    for (long u = u_lo; u <= u_hi; ++u) {
+      const int slot = static_cast<int>(u % slots_);
+      if (slot_unit_[slot] != u) {
+        slot_unit_[slot] = u;
+        for (int m = 0; m < nm_; ++m) {
+          y[slot_offset(slot) + m] = 0.0;
+          y[n + slot_offset(slot) + m] = 0.0;
+        }
+      }
+      slot_active_[slot] = 1;
+    }
+    for (int c = 0; c < 3; ++c) fill_geometry(n0 + c, geo_[c]);
+  }
+
+  // Quantities at the start of the last step (first stage), for the outputs.
+  double ground(int pad) const { return obs_ground_[pad]; }
+  double force(int pad) const { return obs_force_[pad]; }
+
+  void evaluate(double t, const double* q, const double* v, const double* z, double* a,
+                double* zdot) override {
+    const long c = std::lround(t / half_h_) - half0_;
+    const Geometry& g = geo_[std::clamp<long>(c, 0, 2)];
+    double yg[2], fs[2], pw[2];
+    for (int pad = 0; pad < 2; ++pad) {
+      double y = g.camber[pad];
+      for (int s = 0; s < slots_; ++s) {
+        if (!slot_active_[s]) continue;
+        const double* phi = &g.phi[(pad * slots_ + s) * nm_];
+        const double* am = q + slot_offset(s);
+        for (int m = 0; m < nm_; ++m) y += am[m] * phi[m];
+      }
+      yg[pad] = y;
+    }
+    const double sign[2] = {1.0, -1.0};
+    for (int pad = 0; pad < 2; ++pad) {
+      const double y2 = q[0] + sign[pad] * q[1];
+      const double v2 = v[0] + sign[pad] * v[1];
+      double rel;  // primary spring extension Y_1p - Y_g,p
+      if (Mu_ > 0) {
+        const double y1 = q[2 + pad], v1 = v[2 + pad];
+        fs[pad] = spring_ * (y2 - y1) + (xi_v_ / Omega_) * (v2 - v1);
+        rel = y1 - yg[pad];
+        a[2 + pad] = (2.0 / Mu_) * (fs[pad] - K_ * spring_ * rel);
+      } else if (nz_ > 0) {
+        // Massless node: secondary force = primary force; the stroke e = Y_2 - Y_1 obeys
+        // (xi_v/Omega) e' = K spring (Y_2 - e - Y_g) - spring e.
+        const double e = z[pad];
+        rel = y2 - e - yg[pad];
+        fs[pad] = K_ * spring_ * rel;
+        zdot[pad] = (Omega_ / xi_v_) * (fs[pad] - spring_ * e);
+      } else {
+        // Massless node, no damper: springs in series, Y_1 = (Y_2 + K Y_g) / (1 + K).
+        rel = (y2 - yg[pad]) / (1.0 + K_);
+        fs[pad] = K_ * spring_ * rel;
+      }
+      pw[pad] = 0.5 - force_gain_ * rel;
+    }
+    a[0] = -(fs[0] + fs[1]);
+    a[1] = -(3.0 / Iv_) * (fs[0] - fs[1]);
+    for (int s = 0; s < slots_; ++s) {
+      const int off = slot_offset(s);
+      if (!slot_active_[s]) {
+        for (int m = 0; m < nm_; ++m) a[off + m] = 0.0;
+        continue;
+      }
+      const double* psif = &g.psi[(0 * slots_ + s) * nm_];
+      const double* psir = &g.psi[(1 * slots_ + s) * nm_];
+      for (int m = 0; m < nm_; ++m) {
+        const double w = w_[m];
+        a[off + m] = -2.0 * xi_m_ * w * v[off + m] - w * w * q[off + m] -
+                     0.5 * (pw[0] * psif[m] + pw[1] * psir[m]);
+      }
+    }
+    if (c == 0) {
+      for (int pad = 0; pad < 2; ++pad) {
+        obs_ground_[pad] = yg[pad];
+        obs_force_[pad] = pw[pad];
+      }
+    }
+  }
+
+ private:
+  struct Geometry {
+    std::vector<double> phi, psi;  // [pad][slot][mode]
+    double camber[2] = {0, 0};
+  };
+
+  void fill_geometry(long n, Geometry& g) {
+    for (int pad = 0; pad < 2; ++pad) {
+      PointTrack& mid = mid_[pad];
+      mid.seek(n);
+      g.camber[pad] = camber_at(camber_, mid.position(n));
+      if (pads_) {
+        lead_[pad].seek(n);
+        trail_[pad].seek(n);
+      }
+      for (int s = 0; s < slots_; ++s) {
+        double* phi = &g.phi[(pad * slots_ + s) * nm_];
+        double* psi = &g.psi[(pad * slots_ + s) * nm_];
+        const long u = slot_unit_[s];
+        if (!slot_active_[s]) {
+          std::fill(phi, phi + nm_, 0.0);
+          std::fill(psi, psi + nm_, 0.0);
+          continue;
+        }
+        const bool on = mid.unit() == u;
+        for (int m = 0; m < nm_; ++m) phi[m] = on ? mid.shape()[m] : 0.0;
+        if (!pads_) {
+          for (int m = 0; m < nm_; ++m) psi[m] = phi[m];
+          continue;
+        }
+        // Part of the pad on unit u: antiderivative at the leading edge minus that at the
+        // trailing edge, each taken on unit u (0 before the unit, the full integral after it).
+        const PointTrack& ld = lead_[pad];
+        const PointTrack& tr = trail_[pad];
+        for (int m = 0; m < nm_; ++m) {
+          const double il = ld.unit() > u ? full_[m] : (ld.unit() == u ? ld.integral()[m] : 0.0);
+          const double it = tr.unit() > u ? full_[m] : (tr.unit() == u ? tr.integral()[m] : 0.0);
+          psi[m] = (il - it) / Lp_;
+        }
+      }
+    }
+  }
+
+  const BeamModes& modes_;
+  int nm_, k_;
+  double Omega_, K_, Mu_, xi_v_, Iv_, xi_m_, Lp_, camber_, force_gain_, spring_;
+  bool pads_;
+  int slots_, nveh_, nz_;
+  std::vector<PointTrack> mid_, lead_, trail_;
+  std::vector<double> w_, full_;
+  std::vector<long> slot_unit_;
+  std::vector<char> slot_active_;
+  Geometry geo_[3];
+  double half_h_ = 1;
+  long half0_ = 0;
+  double obs_ground_[2] = {0, 0}, obs_force_[2] = {0.5, 0.5};
+};
+
+// Largest |eigenvalue| (per tau) of the uncoupled parts, to bound the RK4 step.
+double fastest_rate(const BeamModes& modes, const CoupledProblem& p) {
+  double rate = 0;
+  for (const auto& m : modes.modes()) rate = std::max(rate, m.frequency_ratio * (1.0 + p.xi_m));
+  const double Om = *p.Omega;
+  const auto& v = p.vehicle;
+  // Body heave and pitch on the series springs (well below the guideway for typical Omega).
+  rate = std::max(rate, std::sqrt(3.0 / v.Iv + 1.0) / Om * (1.0 + 2.0 * v.xi_v));
+  if (v.Mu > 0) {
+    const double damping = 2.0 * v.xi_v / (Om * v.Mu);
+    rate = std::max(rate, damping + std::sqrt((1.0 + v.K) / v.Mu) / Om);
+  } else if (v.xi_v > 0) {
+    rate = std::max(rate, (1.0 + v.K) / (2.0 * Om * v.xi_v));
+  }
+  return rate;
+}
+
+struct Series {
+  double mean = 0;
+  std::vector<double> a, b;
+};
+
+// Fourier series over one period of N equally spaced samples: y = mean + sum a_i cos + b_i sin.
+Series fourier(const std::vector<double>& y, int H, const std::vector<double>& cs,
+               const std::vector<double>& sn) {
+  const long N = static_cast<long>(y.size());
+  Series r;
+  r.a.assign(H, 0.0);
+  r.b.assign(H, 0.0);
+  for (long j = 0; j < N; ++j) r.mean += y[j];
+  r.mean /= static_cast<double>(N);
+  for (int i = 1; i <= H; ++i) {
+    double a = 0, b = 0;
+    long idx = 0;
+    for (long j = 0; j < N; ++j) {
+      a += y[j] * cs[idx];
+      b += y[j] * sn[idx];
+      idx += i;
+      if (idx >= N) idx -= N;
+    }
+    r.a[i - 1] = 2.0 * a / static_cast<double>(N);
+    r.b[i - 1] = 2.0 * b / static_cast<double>(N);
+  }
+  return r;
+}
+
+}  // namespace
+
+void CoupledProblem::validate() const {
+  auto bad = [](const std::string& field, const std::string& rule, double v) {
+    throw std::invalid_argument(field + " must be " + rule + ", got " + std::to_string(v));
+  };
+  if (k < 1) bad("k", ">= 1", k);
+  if (modes < 0) bad("modes", ">= 1", modes);
+  if (!(Vc > 0) || !std::isfinite(Vc)) bad("Vc", "> 0", Vc);
+  if (!(La >= 0) || !std::isfinite(La)) bad("La", ">= 0", La);
+  if (!(Lp >= 0) || !std::isfinite(Lp)) bad("Lp", ">= 0", Lp);
+  if (!(xi_m >= 0 && xi_m < 1)) bad("xi_m", "in [0, 1)", xi_m);
+  if (!std::isfinite(camber)) bad("camber", "finite", camber);
+  if (harmonics < 0) bad("harmonics", ">= 1", harmonics);
+  if (steps_per_span < 4) bad("steps_per_span", ">= 4", steps_per_span);
+  if (!Omega) throw std::invalid_argument("Omega is required by the coupled solver (f*/f_v > 0)");
+  if (!M) throw std::invalid_argument("M is required by the coupled solver ((m_v+m_u)/(rho a l_s) >= 0)");
+  if (!(*Omega > 0) || !std::isfinite(*Omega)) bad("Omega", "> 0", *Omega);
+  if (!(*M >= 0) || !std::isfinite(*M)) bad("M", ">= 0", *M);
+  if (!(steady_tol > 0) || !std::isfinite(steady_tol)) bad("steady_tol", "> 0", steady_tol);
+  if (max_crossings < 2) bad("max_crossings", ">= 2", max_crossings);
+  vehicle.validate();
+}
+
+CoupledResult solve_coupled(const CoupledProblem& problem) {
+  problem.validate();
+  return solve_coupled(BeamModes(problem.k, problem.modes > 0 ? problem.modes : problem.k),
+                       problem);
+}
+
+CoupledResult solve_coupled(const BeamModes& modes, const CoupledProblem& p) {
+  p.validate();
+  if (modes.spans() != p.k)
+    throw std::invalid_argument("beam modes are for " + std::to_string(modes.spans()) +
+                                " spans, the problem has k = " + std::to_string(p.k));
+  const int k = p.k;
+  const int H = p.harmonics > 0 ? p.harmonics : 2 * k;
+  const double Om = *p.Omega, M = *p.M;
+
+  // Grid: front pad mid-point at s_i = s_start + i ds, with s = 0 (and every joint s = n k) a
+  // grid point. The RK4 step is refined by an integer factor so that h |lambda_max| <= 0.5.
+  const double h0 = 2.0 * kPi / (p.Vc * p.steps_per_span);
+  const int refine = std::max(1, static_cast<int>(std::ceil(h0 * fastest_rate(modes, p) / 0.5)));
+  const long per_span = static_cast<long>(p.steps_per_span) * refine;
+  const double ds = 1.0 / static_cast<double>(per_span);
+  const double h = 2.0 * kPi * ds / p.Vc;
+  const long N = per_span * k;  // steps per crossing
+  const long i0 = static_cast<long>(std::ceil(0.5 * p.Lp / ds - 1e-9)) + 1;  // index of s = 0
+  const double s_start = -static_cast<double>(i0) * ds;
+  // The reported crossing must have the rear pad on real units throughout.
+  const int first_reportable = static_cast<int>(std::ceil((p.La + 0.5 * p.Lp) / k - 1e-12));
+
+  CoupledSystem sys(modes, p, s_start, ds);
+  RungeKutta4 rk(sys);
+  std::vector<double> y(static_cast<std::size_t>(rk.size()), 0.0);
+  const int n = sys.coordinates();
+  const int nveh = sys.vehicle_coordinates();
+  const int nz = sys.first_order_states();
+
+  // Mid-span shape and curvature of every span, per mode.
+  const int nm = modes.size();
+  std::vector<double> phi_mid(static_cast<std::size_t>(k) * nm), curv_mid(phi_mid.size());
+  for (int i = 0; i < k; ++i)
+    for (int m = 0; m < nm; ++m) {
+      phi_mid[i * nm + m] = modes.shape(m, i + 0.5);
+      curv_mid[i * nm + m] = modes.curvature(m, i + 0.5);
+    }
+
+  // Per-crossing records (front position s = j ds, j = 0 .. N-1 within the crossing).
+  std::vector<double> yof(N), yor(N), acf(N), acr(N), pf(N), pr(N);
+  std::vector<double> ym_span(k), mm_span(k);
+  auto vehicle_state = [&](std::vector<double>& out) {
+    out.clear();
+    for (int c = 0; c < nveh; ++c) out.push_back(y[c]);
+    for (int c = 0; c < nveh; ++c) out.push_back(y[n + c]);
+    for (int c = 0; c < nz; ++c) out.push_back(y[2 * n + c]);
+  };
+  std::vector<double> start_prev, start_now;
+  double scale = 0;  // largest |vehicle state component| over the current crossing
+  double last_change = 0;
+  int crossing = -1;  // index of the crossing being recorded
+
+  CoupledResult r;
+  r.steps_per_span = static_cast<int>(per_span);
+  const long max_steps = i0 + static_cast<long>(p.max_crossings) * N + 1;
+  for (long i = 0; i < max_steps; ++i) {
+    sys.prepare_step(i, h, y);
+    const long rel = i - i0;
+    if (rel >= 0 && rel % N == 0) {
+      vehicle_state(start_now);
+      if (crossing >= 0) {
+        double diff = 0;
+        for (std::size_t c = 0; c < start_now.size(); ++c)
+          diff = std::max(diff, std::abs(start_now[c] - start_prev[c]));
+        last_change = diff / std::max(scale, 1e-300);
+        if (scale == 0) last_change = diff == 0 ? 0.0 : 1.0;
+        if (crossing >= first_reportable && last_change <= p.steady_tol) {
+          r.converged = true;
+          break;
+        }
+      }
+      if (crossing + 1 >= p.max_crossings) break;
+      ++crossing;
+      start_prev = start_now;
+      scale = 0;
+      std::fill(ym_span.begin(), ym_span.end(), 0.0);
+      std::fill(mm_span.begin(), mm_span.end(), 0.0);
+    }
+    if (rel >= 0) {
+      // Guideway maxima over the units under the vehicle (state at the start of the step).
+      for (int s = 0; s < sys.slots(); ++s) {
+        if (!sys.slot_active(s)) continue;
+        const double* am = &y[sys.slot_offset(s)];
+        for (int sp = 0; sp < k; ++sp) {
+          double d = 0, c = 0;
+          for (int m = 0; m < nm; ++m) {
+            d += am[m] * phi_mid[sp * nm + m];
+            c += am[m] * curv_mid[sp * nm + m];
+          }
+          ym_span[sp] = std::max(ym_span[sp], std::abs(d));
+          mm_span[sp] = std::max(mm_span[sp], std::abs(c) / (kPi * kPi));
+        }
+      }
+      for (int c = 0; c < nveh; ++c) scale = std::max({scale, std::abs(y[c]), std::abs(y[n + c])});
+      for (int c = 0; c < nz; ++c) scale = std::max(scale, std::abs(y[2 * n + c]));
+    }
+    rk.step(sys, static_cast<double>(i) * h, h, y);
+    if (rel >= 0) {
+      const long j = rel % N;
+      const auto& d = rk.start_derivative();  // [v, a, zdot] at the start of the step
+      acf[j] = d[n + 0] + d[n + 1];
+      acr[j] = d[n + 0] - d[n + 1];
+      yof[j] = sys.ground(0);
+      yor[j] = sys.ground(1);
+      pf[j] = sys.force(0);
+      pr[j] = sys.force(1);
+    }
+    for (double val : y)
+      if (!std::isfinite(val))
+        throw CoupledNotConverged("coupled integration diverged at s = " +
+                                  std::to_string(s_start + static_cast<double>(i) * ds) +
+                                  " spans (non-finite state)");
+  }
+  r.crossings = crossing + 1;
+  r.steady_change = last_change;
+  if (!r.converged) {
+    r.message = "coupled solver: steady state not reached after " + std::to_string(r.crossings) +
+                " crossings (max_crossings = " + std::to_string(p.max_crossings) +
+                "); relative change of the vehicle state over the last crossing " +
+                std::to_string(last_change) + " > steady_tol = " + std::to_string(p.steady_tol);
+    if (!p.allow_unconverged) throw CoupledNotConverged(r.message);
+  }
+
+  // Outputs of the last complete crossing.
+  r.Ym_span = ym_span;
+  r.Mtm_span = mm_span;
+  r.Ym = *std::max_element(ym_span.begin(), ym_span.end());
+  r.Mtm = *std::max_element(mm_span.begin(), mm_span.end());
+  r.Yof_max = -1e300;
+  r.Yor_max = -1e300;
+  for (long j = 0; j < N; ++j) {
+    r.Yof_max = std::max(r.Yof_max, -yof[j]);
+    r.Yor_max = std::max(r.Yor_max, -yor[j]);
+  }
+  std::vector<double> cs(N), sn(N);
+  for (long j = 0; j < N; ++j) {
+    const double th = 2.0 * kPi * static_cast<double>(j) / static_cast<double>(N);
+    cs[j] = std::cos(th);
+    sn[j] = std::sin(th);
+  }
+  const Series sf = fourier(yof, H, cs, sn), sr = fourier(yor, H, cs, sn);
+  r.af0 = sf.mean;
+  r.ar0 = sr.mean;
+  r.af = sf.a;
+  r.bf = sf.b;
+  r.ar = sr.a;
+  r.br = sr.b;
+
+  // Accelerations: Y'' per tau^2 -> omega_v^2 y* (x Omega^2) and g (x 2M).
+  const double to_v = Om * Om, to_g = 2.0 * M;
+  const Series qf = fourier(acf, H, cs, sn), qr = fourier(acr, H, cs, sn);
+  r.freq_ratio.resize(H);
+  r.rms_front.resize(H);
+  r.rms_rear.resize(H);
+  for (int i = 0; i < H; ++i) {
+    r.freq_ratio[i] = (i + 1) * p.Vc * Om / k;
+    r.rms_front[i] = to_v * std::hypot(qf.a[i], qf.b[i]) / std::sqrt(2.0);
+    r.rms_rear[i] = to_v * std::hypot(qr.a[i], qr.b[i]) / std::sqrt(2.0);
+  }
+  const double pkf = peak_magnitude(acf), pkr = peak_magnitude(acr);
+  r.peak_accel_front = to_v * pkf;
+  r.peak_accel_rear = to_v * pkr;
+  r.peak_accel_front_g = to_g * pkf;
+  r.peak_accel_rear_g = to_g * pkr;
+
+  auto [fmin, fmax] = std::minmax_element(pf.begin(), pf.end());
+  auto [rmin, rmax] = std::minmax_element(pr.begin(), pr.end());
+  r.force_front_min = *fmin;
+  r.force_front_max = *fmax;
+  r.force_rear_min = *rmin;
+  r.force_rear_max = *rmax;
+  double fv = 0;
+  for (long j = 0; j < N; ++j) fv = std::max({fv, std::abs(pf[j] - 0.5), std::abs(pr[j] - 0.5)});
+  r.force_variation = fv / 0.5;
+
+  if (p.histories) {
+    r.s.resize(N);
+    for (long j = 0; j < N; ++j) r.s[j] = static_cast<double>(j) * ds;
+    r.Yof = yof;
+    r.Yor = yor;
+    r.accel_front.resize(N);
+    r.accel_rear.resize(N);
+    for (long j = 0; j < N; ++j) {
+      r.accel_front[j] = to_v * acf[j];
+      r.accel_rear[j] = to_v * acr[j];
+    }
+    r.force_front = pf;
+    r.force_rear = pr;
+  }
+  return r;
+}
+
+}  // namespace guideway
