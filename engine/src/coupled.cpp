@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/Dense>
+
 #include "guideway/integrator.h"
 
 namespace guideway {
@@ -128,7 +130,9 @@ class CoupledSystem final : public SecondOrderSystem {
   // Before the step from grid point i to i + 1 (half-step points 2i .. 2i + 2): brings the units
   // that any pad touches during the step into the ring (at rest if new) and evaluates the pad
   // geometry at the three stage positions.
-  void prepare_step(long i, double h, std::vector<double>& y) {
+  // With keep_state the slots are re-labelled for step i without zeroing (a restart from a
+  // state given for that step).
+  void prepare_step(long i, double h, std::vector<double>& y, bool keep_state = false) {
     half_h_ = 0.5 * h;
     half0_ = 2 * i;
     const long n0 = 2 * i, n2 = 2 * i + 2;
@@ -143,14 +147,39 @@ class CoupledSystem final : public SecondOrderSystem {
       const int slot = static_cast<int>(u % slots_);
       if (slot_unit_[slot] != u) {
         slot_unit_[slot] = u;
+        if (keep_state) continue;
         for (int m = 0; m < nm_; ++m) {
           y[slot_offset(slot) + m] = 0.0;
           y[n + slot_offset(slot) + m] = 0.0;
         }
       }
-      slot_active_[slot] = 1;
+    }
+    for (long u = u_lo; u <= u_hi; ++u) slot_active_[u % slots_] = 1;
+    if (keep_state) {
+      for (int slot = 0; slot < slots_; ++slot) {
+        if (slot_active_[slot]) continue;
+        slot_unit_[slot] = -1;  // a later unit taking this slot must start at rest
+        for (int m = 0; m < nm_; ++m) {
+          y[slot_offset(slot) + m] = 0.0;
+          y[n + slot_offset(slot) + m] = 0.0;
+        }
+      }
     }
     for (int c = 0; c < 3; ++c) fill_geometry(n0 + c, geo_[c]);
+  }
+
+  // Moves every unit's state one unit back (unit u takes the slot of u - 1), so that the state at
+  // the start of crossing c + 1 can restart crossing c (the chain is periodic).
+  void shift_units_back(std::vector<double>& y) const {
+    const int n = coordinates();
+    std::vector<double> copy(y);
+    for (int s = 0; s < slots_; ++s) {
+      const int to = (s + slots_ - 1) % slots_;
+      for (int m = 0; m < nm_; ++m) {
+        y[slot_offset(to) + m] = copy[slot_offset(s) + m];
+        y[n + slot_offset(to) + m] = copy[n + slot_offset(s) + m];
+      }
+    }
   }
 
   // Quantities at the start of the last step (first stage), for the outputs.
@@ -403,36 +432,11 @@ CoupledResult solve_coupled(const BeamModes& modes, const CoupledProblem& p) {
   };
   std::vector<double> start_prev, start_now;
   double scale = 0;  // largest |vehicle state component| over the current crossing
-  double last_change = 0;
-  int crossing = -1;  // index of the crossing being recorded
 
-  CoupledResult r;
-  r.steps_per_span = static_cast<int>(per_span);
-  const long max_steps = i0 + static_cast<long>(p.max_crossings) * N + 1;
-  for (long i = 0; i < max_steps; ++i) {
+  // One grid step i -> i + 1; with `record`, the step's start is sample j = (i - i0) mod N.
+  auto integrate = [&](long i, bool record) {
     sys.prepare_step(i, h, y);
-    const long rel = i - i0;
-    if (rel >= 0 && rel % N == 0) {
-      vehicle_state(start_now);
-      if (crossing >= 0) {
-        double diff = 0;
-        for (std::size_t c = 0; c < start_now.size(); ++c)
-          diff = std::max(diff, std::abs(start_now[c] - start_prev[c]));
-        last_change = diff / std::max(scale, 1e-300);
-        if (scale == 0) last_change = diff == 0 ? 0.0 : 1.0;
-        if (crossing >= first_reportable && last_change <= p.steady_tol) {
-          r.converged = true;
-          break;
-        }
-      }
-      if (crossing + 1 >= p.max_crossings) break;
-      ++crossing;
-      start_prev = start_now;
-      scale = 0;
-      std::fill(ym_span.begin(), ym_span.end(), 0.0);
-      std::fill(mm_span.begin(), mm_span.end(), 0.0);
-    }
-    if (rel >= 0) {
+    if (record) {
       // Guideway maxima over the units under the vehicle (state at the start of the step).
       for (int s = 0; s < sys.slots(); ++s) {
         if (!sys.slot_active(s)) continue;
@@ -451,8 +455,8 @@ CoupledResult solve_coupled(const BeamModes& modes, const CoupledProblem& p) {
       for (int c = 0; c < nz; ++c) scale = std::max(scale, std::abs(y[2 * n + c]));
     }
     rk.step(sys, static_cast<double>(i) * h, h, y);
-    if (rel >= 0) {
-      const long j = rel % N;
+    if (record) {
+      const long j = (i - i0) % N;
       const auto& d = rk.start_derivative();  // [v, a, zdot] at the start of the step
       acf[j] = d[n + 0] + d[n + 1];
       acr[j] = d[n + 0] - d[n + 1];
@@ -466,8 +470,96 @@ CoupledResult solve_coupled(const BeamModes& modes, const CoupledProblem& p) {
         throw CoupledNotConverged("coupled integration diverged at s = " +
                                   std::to_string(s_start + static_cast<double>(i) * ds) +
                                   " spans (non-finite state)");
+  };
+  // Crossing c: front pad from s = c k to (c + 1) k; leaves y prepared for the next crossing.
+  auto run_crossing = [&](int c, bool record) {
+    if (record) {
+      scale = 0;
+      std::fill(ym_span.begin(), ym_span.end(), 0.0);
+      std::fill(mm_span.begin(), mm_span.end(), 0.0);
+    }
+    const long ic = i0 + static_cast<long>(c) * N;
+    for (long i = ic; i < ic + N; ++i) integrate(i, record);
+    sys.prepare_step(ic + N, h, y);
+  };
+  auto relative_change = [&]() {
+    double diff = 0;
+    for (std::size_t c = 0; c < start_now.size(); ++c)
+      diff = std::max(diff, std::abs(start_now[c] - start_prev[c]));
+    if (scale == 0) return diff == 0 ? 0.0 : 1.0;
+    return diff / scale;
+  };
+
+  // Periodic state by shooting: the crossing map x_c -> x_{c+1} on the state at the start of a
+  // crossing (vehicle + units already under the vehicle, by position relative to the crossing) is
+  // affine, x' = A x + b, so the periodic state solves (I - A) x = b; A and b cost one crossing
+  // per state component. Used when successive crossings contract too slowly (light damping,
+  // xi_v = 0) for iteration to be cheaper.
+  auto shoot = [&](int c) {
+    const long ic = i0 + static_cast<long>(c) * N;
+    std::vector<int> idx;
+    for (int q = 0; q < nveh; ++q) idx.push_back(q);
+    for (int s = 0; s < sys.slots(); ++s)
+      if (sys.slot_active(s))
+        for (int m = 0; m < nm; ++m) idx.push_back(sys.slot_offset(s) + m);
+    const std::size_t nq = idx.size();
+    for (std::size_t q = 0; q < nq; ++q) idx.push_back(n + idx[q]);
+    for (int q = 0; q < nz; ++q) idx.push_back(2 * n + q);
+    const int d = static_cast<int>(idx.size());
+    auto map = [&](const Eigen::VectorXd& x) {
+      std::fill(y.begin(), y.end(), 0.0);
+      for (int q = 0; q < d; ++q) y[idx[q]] = x[q];
+      sys.prepare_step(ic, h, y, /*keep_state=*/true);
+      run_crossing(c, false);
+      sys.shift_units_back(y);
+      Eigen::VectorXd out(d);
+      for (int q = 0; q < d; ++q) out[q] = y[idx[q]];
+      return out;
+    };
+    const Eigen::VectorXd b = map(Eigen::VectorXd::Zero(d));
+    Eigen::MatrixXd I_A = Eigen::MatrixXd::Identity(d, d);
+    for (int q = 0; q < d; ++q) I_A.col(q) -= map(Eigen::VectorXd::Unit(d, q)) - b;
+    const Eigen::VectorXd x = I_A.fullPivLu().solve(b);
+    std::fill(y.begin(), y.end(), 0.0);
+    for (int q = 0; q < d; ++q) y[idx[q]] = std::isfinite(x[q]) ? x[q] : 0.0;
+    sys.prepare_step(ic, h, y, /*keep_state=*/true);
+    return d + 1;  // crossings spent
+  };
+
+  CoupledResult r;
+  r.steps_per_span = static_cast<int>(per_span);
+  for (long i = 0; i < i0; ++i) integrate(i, false);  // rigid approach up to s = 0
+  sys.prepare_step(i0, h, y);
+  vehicle_state(start_prev);
+  int c = 0, spent = 0;
+  double change = 1, prev_change = 1;
+  bool shot = false;
+  while (spent < p.max_crossings) {
+    run_crossing(c, true);
+    ++spent;
+    vehicle_state(start_now);
+    change = relative_change();
+    if (c >= first_reportable && change <= p.steady_tol) {
+      r.converged = true;
+      break;
+    }
+    ++c;
+    if (!shot && c >= first_reportable + 2) {
+      const double rho = change / prev_change;
+      const double remaining = (rho > 0 && rho < 1) ? std::log(p.steady_tol / change) / std::log(rho)
+                                                     : 1e300;
+      const int cost = 2 * (nveh + nm * sys.slots()) + nz + 2;
+      if (remaining > cost && spent + cost < p.max_crossings) {
+        spent += shoot(c);
+        shot = true;
+        vehicle_state(start_now);
+      }
+    }
+    prev_change = change;
+    start_prev = start_now;
   }
-  r.crossings = crossing + 1;
+  const double last_change = change;
+  r.crossings = spent;
   r.steady_change = last_change;
   if (!r.converged) {
     r.message = "coupled solver: steady state not reached after " + std::to_string(r.crossings) +

@@ -49,7 +49,7 @@ struct CoupledProblem {
   VehicleParams vehicle;
   std::optional<double> Omega;  // f* / f_v, required
   std::optional<double> M;      // (m_v + m_u) / (rho a l_s), required
-  double steady_tol = 1e-5;     // relative agreement of successive crossings
+  double steady_tol = 1e-4;     // relative agreement of successive crossings
   int max_crossings = 60;       // crossings (units passed) before giving up
   bool histories = false;
   // If false (default) solve_coupled throws CoupledNotConverged when the steady state is not
