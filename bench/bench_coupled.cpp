@@ -1,0 +1,52 @@
+// Cost of the fully coupled solver to its steady state (issue 3 benchmark): k = 3, 3 modes,
+// La = 0.5, Lp = 0.3, Vc = 1.0 on the Table 2.2 vehicle (Omega 2.2, M 0.15, K 10, Mu 0, Iv 1,
+// xi_v 0.25), and the cost against k, modes and Vc. Beam modes are built once per case, outside
+// the timed loop, as a sweep does.
+#include <benchmark/benchmark.h>
+
+#include "guideway/coupled.h"
+
+namespace {
+
+guideway::CoupledProblem problem(int k, int modes, double Vc) {
+  guideway::CoupledProblem p;
+  p.k = k;
+  p.modes = modes;
+  p.Vc = Vc;
+  p.La = 0.5;
+  p.Lp = 0.3;
+  p.Omega = 2.2;
+  p.M = 0.15;
+  p.vehicle = {10.0, 0.0, 1.0, 0.25};
+  return p;
+}
+
+// Args: k, modes, 100 * Vc, steps_per_span.
+void BM_Coupled(benchmark::State& state) {
+  auto p = problem(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+                   static_cast<double>(state.range(2)) / 100.0);
+  p.steps_per_span = static_cast<int>(state.range(3));
+  const guideway::BeamModes modes(p.k, p.modes);
+  int crossings = 0;
+  for (auto _ : state) {
+    auto r = guideway::solve_coupled(modes, p);
+    crossings = r.crossings;
+    benchmark::DoNotOptimize(r.peak_accel_front);
+  }
+  state.counters["crossings"] = crossings;
+}
+
+BENCHMARK(BM_Coupled)
+    ->ArgNames({"k", "modes", "Vc100", "steps"})
+    ->Args({3, 3, 100, 256})  // the issue's reference case
+    ->Args({3, 3, 100, 128})
+    ->Args({1, 1, 100, 256})
+    ->Args({1, 3, 100, 256})
+    ->Args({3, 6, 100, 256})
+    ->Args({3, 9, 100, 256})
+    ->Args({5, 5, 100, 256})
+    ->Args({3, 3, 50, 256})
+    ->Args({3, 3, 200, 256})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
