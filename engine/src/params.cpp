@@ -121,7 +121,7 @@ std::vector<ParamInfo> build_catalogue() {
       entry("max_crossings", Q::Integer, B,
             "span crossings allowed to reach the periodic steady state (default 60)", 2, true,
             10000),
-      entry("steady_tol", Q::Dimensionless, B, "relative tolerance of the steady state (default 1e-6)",
+      entry("steady_tol", Q::Dimensionless, B, "relative tolerance of the steady state (default 1e-4)",
             0, false),
   };
 }
@@ -673,7 +673,7 @@ ParamSet complete_parameters(std::string_view study, std::string_view solver, co
   put_default(out, "steps_per_span", 256.0);
   put_default(out, "force_threshold", 0.15);
   put_default(out, "max_crossings", 60.0);
-  put_default(out, "steady_tol", 1e-6);
+  put_default(out, "steady_tol", 1e-4);
   const bool design = study == "design";
   const bool derive_span = design || out.count("height") > 0;
   if (derive_span) {

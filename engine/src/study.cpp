@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "guideway/constant_force.h"
+#include "guideway/coupled.h"
 #include "guideway/units.h"
 
 namespace guideway {
@@ -37,6 +38,8 @@ const std::vector<OutputInfo> kResponseOutputs = {
     {"force_variation", "1", "max |P/W - 1/2| / (1/2) of the suspension forces", Trailing::None},
     {"Yof_max", "1", "largest downward front pad deflection, in y*", Trailing::None},
     {"Yor_max", "1", "largest downward rear pad deflection, in y*", Trailing::None},
+    {"crossings", "1", "unit crossings simulated to reach the steady state (coupled solver)",
+     Trailing::None, true},
 };
 
 const std::vector<OutputInfo> kDesignOutputs = {
@@ -170,20 +173,86 @@ void put_partial_histories(CaseResult& r, const PartialResult& s, int k) {
                             s.midspan_deflection.begin() + static_cast<long>((i + 1) * n));
 }
 
+CoupledProblem coupled_problem(const PartialProblem& q, const ParamSet& p) {
+  if (!q.Omega)
+    throw ParamError("Omega", "the fully coupled solver needs the vehicle frequency scale: give "
+                              "Omega (or fv with the span's properties)");
+  if (!q.M)
+    throw ParamError("M", "the fully coupled solver needs the vehicle to span mass ratio: give M "
+                          "(or weight with the span's mass per length)");
+  CoupledProblem c;
+  c.k = q.k;
+  c.modes = q.modes;
+  c.Vc = q.Vc;
+  c.La = q.La;
+  c.Lp = q.Lp;
+  c.xi_m = q.xi_m;
+  c.camber = q.camber;
+  c.harmonics = q.harmonics;
+  c.steps_per_span = q.steps_per_span;
+  c.vehicle = q.vehicle;
+  c.Omega = q.Omega;
+  c.M = q.M;
+  c.steady_tol = get_number(p, "steady_tol");
+  c.max_crossings = get_int(p, "max_crossings");
+  c.histories = q.histories;
+  return c;
+}
+
+void put_coupled(CaseResult& r, const CoupledResult& s) {
+  put(r, "Ym", s.Ym);
+  put(r, "Mtm", s.Mtm);
+  r.outputs["Ym_span"] = s.Ym_span;
+  r.outputs["Mtm_span"] = s.Mtm_span;
+  r.outputs["af"] = s.af;
+  r.outputs["bf"] = s.bf;
+  r.outputs["ar"] = s.ar;
+  r.outputs["br"] = s.br;
+  r.outputs["freq_ratio"] = s.freq_ratio;
+  r.outputs["rms_front"] = s.rms_front;
+  r.outputs["rms_rear"] = s.rms_rear;
+  put(r, "peak_accel_front", s.peak_accel_front);
+  put(r, "peak_accel_rear", s.peak_accel_rear);
+  put(r, "peak_accel_front_g", s.peak_accel_front_g);
+  put(r, "peak_accel_rear_g", s.peak_accel_rear_g);
+  put(r, "force_variation", s.force_variation);
+  put(r, "Yof_max", s.Yof_max);
+  put(r, "Yor_max", s.Yor_max);
+  put(r, "crossings", s.crossings);
+}
+
+void put_coupled_histories(CaseResult& r, const CoupledResult& s) {
+  r.histories["s"] = s.s;
+  r.histories["Yof"] = s.Yof;
+  r.histories["Yor"] = s.Yor;
+  r.histories["accel_front"] = s.accel_front;
+  r.histories["accel_rear"] = s.accel_rear;
+  r.histories["force_front"] = s.force_front;
+  r.histories["force_rear"] = s.force_rear;
+}
+
+CaseResult run_coupled(const PartialProblem& q, const ParamSet& p) {
+  const CoupledResult s = solve_coupled(coupled_problem(q, p));
+  CaseResult r;
+  put_coupled(r, s);
+  if (q.histories) put_coupled_histories(r, s);
+  r.solver_used = "coupled";
+  return r;
+}
+
 CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
   PartialProblem q = response_problem(p);
   q.histories = spec.histories;
-  CaseResult r;
-  if (spec.solver == "coupled")
-    throw std::runtime_error("the fully coupled solver is not available in this build");
+  if (spec.solver == "coupled") return run_coupled(q, p);
   if (spec.solver == "auto" && !q.M)
     throw ParamError("M", "solver auto estimates the suspension force variation, which needs the "
                           "mass ratio: give M (or weight with the span's mass per length)");
   const PartialResult s = solve_partial(q);
+  // solver auto (seed section 3.5): the constant-force model is adequate while the suspension
+  // forces it implies vary by less than force_threshold (15 % by default).
   if (spec.solver == "auto" && s.force_variation > get_number(p, "force_threshold"))
-    throw std::runtime_error("estimated force variation " + std::to_string(s.force_variation) +
-                             " exceeds force_threshold, and the fully coupled solver is not "
-                             "available in this build");
+    return run_coupled(q, p);
+  CaseResult r;
   put_partial(r, s);
   if (spec.histories) put_partial_histories(r, s, q.k);
   r.solver_used = "partial";

@@ -57,6 +57,42 @@ TEST(RunCase, WithoutAFrequencyScaleVehicleOutputsAreNaN) {
   EXPECT_GT(r.outputs.at("Ym")[0], 1.0);  // Fig. 3.1: above the quasi-static 1.0 at Vc = 0.5
 }
 
+// solver auto (issue 3): the partially coupled solution's own force-variation estimate decides.
+// Vehicle A of Table 3.1 varies its forces by about 4 %, so the default 15 % keeps the cheap
+// solver and a 1 % threshold sends it to the coupled one.
+TEST(RunCase, AutoSolverSwitchesOnTheForceVariation) {
+  CaseSpec spec;
+  spec.solver = "auto";
+  spec.params = {{"k", 1.0},  {"Vc", 0.75}, {"Omega", 5.89}, {"M", 0.24}, {"La", 0.5},
+                 {"Lp", 0.3}, {"K", 10.0},  {"Mu", 0.25}};
+  CaseResult r = run_case(spec);
+  ASSERT_EQ(r.status, CaseStatus::Done) << r.error;
+  EXPECT_EQ(r.solver_used, "partial");
+  const double estimate = r.outputs.at("force_variation")[0];
+  EXPECT_GT(estimate, 0.01);
+  EXPECT_LT(estimate, 0.15);
+  spec.params["force_threshold"] = 0.01;
+  r = run_case(spec);
+  ASSERT_EQ(r.status, CaseStatus::Done) << r.error;
+  EXPECT_EQ(r.solver_used, "coupled");
+  // The simulated variation agrees with the estimate to a few per cent here (seed section 3.5).
+  EXPECT_NEAR(r.outputs.at("force_variation")[0], estimate, 0.1 * estimate);
+}
+
+TEST(RunCase, CoupledSolverFailuresAreRecorded) {
+  CaseSpec spec;
+  spec.solver = "coupled";
+  spec.params = {{"k", 1.0}, {"Vc", 0.75}};
+  CaseResult r = run_case(spec);
+  EXPECT_EQ(r.status, CaseStatus::Failed);
+  EXPECT_NE(r.error.find("Omega"), std::string::npos) << r.error;
+  spec.params = {{"k", 1.0}, {"Vc", 0.75}, {"Omega", 5.89}, {"M", 0.24}, {"max_crossings", 2.0},
+                 {"steady_tol", 1e-12}};
+  r = run_case(spec);
+  EXPECT_EQ(r.status, CaseStatus::Failed);
+  EXPECT_FALSE(r.error.empty());
+}
+
 struct CliRun {
   int code;
   std::string out;
