@@ -19,7 +19,7 @@ option(GUIDEWAY_BUILD_BENCH "Build the Google Benchmark suite" ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(TBB REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(CLI11 REQUIRED)
 
 # Warnings on our own targets only (conventions.md).
@@ -41,7 +41,7 @@ add_library(guideway_core STATIC ${GUIDEWAY_CORE_SOURCES} ${CMAKE_BINARY_DIR}/ge
 target_include_directories(guideway_core PUBLIC ${CMAKE_SOURCE_DIR}/engine/include)
 target_include_directories(guideway_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(guideway_core
-  PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES}
+  PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES}
   PRIVATE guideway_warnings)
 target_compile_definitions(guideway_core PUBLIC ${HDF5_DEFINITIONS})
 

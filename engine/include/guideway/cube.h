@@ -1,0 +1,106 @@
+// The result cube: one HDF5 file per job (or per shard), laid out as contract.md "Result cube"
+// and docs/cube-format.md, readable by h5py, xarray (engine="h5netcdf") and ncdump.
+//
+//   /<param>         1-D dimension scale per grid key, SI values, `units` (text keys: vlen strings)
+//   /zip<N>, /list<N> 1-D dimension scale 0..n-1; each member a 1-D coordinate on it, with `units`
+//   /harmonic, /span  trailing dimension scales 1..n (n = max over cases and outputs), when used
+//   /<output>         float64 [sweep dims..., (harmonic|span)], NaN where not computed or padded,
+//                     `units`, `long_name`
+//   /status           uint8 [sweep dims], 0 pending 1 done 2 failed (`flag_values`, `flag_meanings`)
+//   /case_id, /error, /solver_used   vlen strings [sweep dims]
+//   /histories/<name> float64 [sweep dims..., sample] with /histories/sample 0..m-1 (when asked)
+//   root attributes   guideway_format=1, engine_version, git_commit, job_sha256, job_yaml, created
+//                     (ISO 8601 UTC), study, solver, job_name; shard parts add shard ("I/N").
+//
+// A cube is written to OUT.h5.tmp-<pid> and rename(2)d into place, so a reader never sees a half
+// written file. The in-memory Cube is the single source both `run` and `merge` write from, which
+// is what makes a merged cube identical, dataset by dataset, to a single-machine run.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "guideway/study.h"
+
+namespace guideway {
+
+struct Job;
+class Journal;
+struct Plan;
+
+struct CubeCoordinate {
+  std::string name;
+  std::string units;  // "" for text values
+  bool text = false;
+  std::vector<double> numbers;
+  std::vector<std::string> texts;
+  bool operator==(const CubeCoordinate&) const = default;
+};
+
+struct CubeDim {
+  std::string name;
+  std::size_t size = 0;
+  bool indexed = false;  // zip/list: the scale holds 0..n-1 and `coords` are its members
+  std::vector<CubeCoordinate> coords;  // grid: exactly one, named like the dimension
+  bool operator==(const CubeDim&) const = default;
+};
+
+enum class TrailingDim { None, Harmonic, Span, Sample };
+
+struct CubeVariable {
+  std::string name;
+  std::string units;
+  std::string long_name;
+  TrailingDim trailing = TrailingDim::None;
+  std::vector<double> data;  // cells x trailing length, C order
+};
+
+struct Cube {
+  std::vector<CubeDim> dims;
+  std::size_t harmonic = 0;  // trailing lengths; 0 = no such dimension
+  std::size_t span = 0;
+  std::size_t sample = 0;
+  std::vector<CubeVariable> outputs;
+  std::vector<CubeVariable> histories;
+  std::vector<std::uint8_t> status;  // per cell
+  std::vector<std::string> case_id;
+  std::vector<std::string> error;
+  std::vector<std::string> solver_used;
+  // Root attributes (strings); guideway_format is written as an integer.
+  std::map<std::string, std::string> attrs;
+
+  std::size_t cells() const { return status.size(); }
+  std::vector<std::size_t> shape() const;
+  std::size_t trailing_length(TrailingDim t) const;
+};
+
+// Assembles the cube of `plan` from the journal, in plan order. Cells outside the plan's shard,
+// or not yet in the journal, are pending (NaN). Only `job.outputs` when given (else every
+// catalogue output that any case produced, plus every catalogue output of the study).
+Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
+                   const std::vector<OutputInfo>& catalogue);
+
+// Writes atomically (temporary file + rename).
+void write_cube(const Cube& cube, const std::filesystem::path& path);
+Cube read_cube(const std::filesystem::path& path);
+
+// Counts of a cube's cells (a shard part counts only its own cells).
+struct CubeCounts {
+  std::size_t done = 0, failed = 0, pending = 0;
+};
+CubeCounts count_cells(const Cube& cube);
+
+struct MergeReport {
+  std::vector<std::string> missing;     // case ids pending in every part
+  std::vector<std::string> duplicated;  // case ids finished in more than one part (first kept)
+};
+// Combines parts of one job (same job_sha256, same dimensions): a cell comes from the first part
+// that finished it. Parts of different jobs are a UsageError naming both files.
+Cube merge_cubes(const std::vector<Cube>& parts, const std::vector<std::string>& part_names,
+                 MergeReport& report);
+
+}  // namespace guideway

@@ -1,0 +1,143 @@
+// The run journal: an append-only record of every finished case of a sweep, next to its output
+// (`OUT.h5.journal`). It is what makes a sweep resumable after Ctrl-C, a crash or SIGKILL: the
+// cube is rebuilt from it, and finished cases are never recomputed. Format (docs/cube-format.md,
+// "Journal"), all integers little-endian:
+//
+//   header:  "GWJOURNL" | u32 version (1) | str job_sha256 | str plan_fingerprint |
+//            u64 planned_cases | u32 crc32(all preceding header bytes)
+//   record:  u32 payload_length | u32 crc32(payload) | payload
+//   payload: u8 kind (1 = case) | str case_id | u8 status (1 done, 2 failed) | str solver_used |
+//            str error | u32 n | n x (str name, u32 m, m x f64 value)  outputs |
+//            u32 n | n x (str name, u32 m, m x f64 value)  histories
+//   str:     u32 length | bytes (UTF-8)
+//
+// Durability: records are written with one write(2) each (so a killed process loses at most the
+// record being written) and fsync(2)ed at most ~1 s apart and on close. On open, a torn or
+// corrupt *last* record is truncated away with a warning; a corrupt record followed by valid
+// data is an IoError (the file was damaged, not interrupted). When a case id has several records
+// (a failed case retried), the last one wins.
+//
+// Memory is flat in the number of cases' outputs: the index keeps id -> (status, offset) only;
+// outputs are read back from the file when the cube is built.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "guideway/study.h"
+
+namespace guideway {
+
+struct Job;
+
+// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), as zlib's crc32(); `seed` chains calls.
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t seed = 0);
+
+// One finished case as the journal stores it.
+struct CaseRecord {
+  std::string case_id;
+  CaseStatus status = CaseStatus::Done;
+  std::string solver_used;
+  std::string error;
+  std::map<std::string, std::vector<double>> outputs;
+  std::map<std::string, std::vector<double>> histories;
+};
+
+struct JournalHeader {
+  std::string job_sha256;
+  std::string plan_fingerprint;  // see sweep.h plan_fingerprint(): the planned ids and the shard
+  std::uint64_t planned_cases = 0;
+};
+
+class Journal {
+ public:
+  struct Entry {
+    CaseStatus status = CaseStatus::Pending;
+    std::uint64_t offset = 0;  // of the record's length prefix
+  };
+
+  // Opens `path` for appending, creating it with `expected` as header when absent. An existing
+  // journal of another job or plan is a UsageError (use --fresh); a torn tail is truncated with a
+  // warning on `warnings`; damage in the middle is an IoError.
+  static std::unique_ptr<Journal> open_for_append(const std::filesystem::path& path,
+                                                  const JournalHeader& expected,
+                                                  std::ostream& warnings);
+  // Opens read-only (another run may be appending): a torn tail is ignored, not truncated.
+  static std::unique_ptr<Journal> open_read(const std::filesystem::path& path);
+
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+  ~Journal();
+
+  const JournalHeader& header() const { return header_; }
+  const std::filesystem::path& path() const { return path_; }
+  // Latest entry of a case id, or nullptr.
+  const Entry* find(const std::string& case_id) const;
+  std::size_t record_count() const { return records_; }
+  const std::unordered_map<std::string, Entry>& index() const { return index_; }
+
+  // Appends one record (thread-safe; one writer in practice). Fsyncs when the last fsync is more
+  // than ~1 s old; a background thread fsyncs a pending tail within ~1 s too.
+  void append(const CaseRecord& record);
+  void sync();  // fsync now
+
+  CaseRecord read_at(std::uint64_t offset) const;
+  // Every record in file order (duplicates included), without keeping them.
+  void for_each_record(const std::function<void(const CaseRecord&)>& visit) const;
+
+ private:
+  Journal() = default;
+  void load(bool writable, std::ostream* warnings, const std::string& label);
+  void start_flusher();
+  void stop_flusher();
+
+  std::filesystem::path path_;
+  int fd_ = -1;
+  bool writable_ = false;
+  JournalHeader header_;
+  std::uint64_t begin_ = 0;  // offset of the first record
+  std::uint64_t end_ = 0;  // offset after the last valid record
+  std::size_t records_ = 0;
+  std::unordered_map<std::string, Entry> index_;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool dirty_ = false;
+  bool stopping_ = false;
+  std::int64_t last_sync_ns_ = 0;
+  std::thread flusher_;
+};
+
+// `OUT.journal`-style sibling paths of an output file.
+std::filesystem::path journal_path_for(const std::filesystem::path& output);  // OUT.h5.journal
+std::filesystem::path lock_path_for(const std::filesystem::path& output);     // OUT.h5.lock
+
+// An exclusive flock(2) on OUT.h5.lock held for the lifetime of the object; the file holds the
+// owner's pid. A second run on the same output gets an IoError (exit 3):
+// "another guideway run holds OUT.h5.lock (pid N)".
+class OutputLock {
+ public:
+  explicit OutputLock(const std::filesystem::path& output);
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  ~OutputLock();
+
+ private:
+  int fd_ = -1;
+};
+
+// Cases of `job` already finished (done or failed) in `output`: from its journal when present,
+// else from its cube; 0 when neither exists or they belong to another job. For `guideway plan`.
+std::size_t count_finished(const Job& job, const std::filesystem::path& output);
+
+}  // namespace guideway

@@ -1,0 +1,88 @@
+// The sweep runner: plans a job's cases, skips those its journal already holds, computes the rest
+// on a TBB pool, appends each result to the journal as it finishes, and finally assembles the
+// result cube from the journal in plan order (so the cube is bit-for-bit the same for any -j and
+// any interruption history). See docs/running-sweeps.md.
+//
+// Sharding (`--shard I/N`, 1 <= I <= N): case index modulo N. Shard I owns the flat (C-order)
+// case indices i with i % N == I - 1, so every shard gets a similar mix of the sweep (cheap and
+// expensive corners alike). Each shard has its own output (`results/<name>.part-I-of-N.h5`),
+// journal and lock; `guideway merge` combines the parts.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "guideway/study.h"
+
+namespace guideway {
+
+struct Job;
+
+using CaseFunction = std::function<CaseResult(const CaseSpec&)>;
+
+struct Shard {
+  std::size_t index = 1;  // I, 1-based
+  std::size_t count = 1;  // N
+  bool owns(std::size_t flat) const { return flat % count == index - 1; }
+  bool partial() const { return count > 1; }
+};
+
+// Parses "I/N"; a malformed value or I outside 1..N is a UsageError naming what was expected.
+Shard parse_shard(const std::string& text);
+
+// The planned cases: the id of every cell of the cube (all shards), and which shard runs here.
+struct Plan {
+  std::vector<std::string> ids;  // by flat case index, C order
+  Shard shard;
+  std::size_t owned_cells() const;
+};
+
+Plan make_plan(const Job& job, Shard shard = {});
+// Fingerprint of the planned ids and the shard (FNV-1a 64-bit, hex): a journal written for
+// another plan is refused.
+std::string plan_fingerprint(const Plan& plan);
+// results/<name>.h5, or results/<name>.part-I-of-N.h5 for a shard.
+std::filesystem::path default_output(const Job& job, Shard shard = {});
+
+struct SweepOptions {
+  std::filesystem::path output;  // the cube; journal and lock sit next to it
+  int jobs = 2;                  // -j: worker threads
+  Shard shard;
+  bool retry_failed = false;
+  bool fresh = false;
+  bool quiet = false;
+  bool progress = false;         // rewrite a progress line on `log` (a TTY)
+  const std::atomic<bool>* stop = nullptr;  // set by SIGINT/SIGTERM: finish running cases, stop
+  std::ostream* log = nullptr;   // warnings, progress, summary (std::cerr when null)
+  std::vector<OutputInfo> catalogue;  // the study's outputs (outputs_for(job.study))
+};
+
+struct SweepSummary {
+  std::size_t planned = 0;   // cells of this shard
+  std::size_t done = 0;
+  std::size_t failed = 0;
+  std::size_t pending = 0;
+  std::size_t computed = 0;  // cases computed by this run
+  bool interrupted = false;
+  double run_seconds = 0;      // computing (wall)
+  double journal_seconds = 0;  // appending to the journal (writer thread)
+  double cube_seconds = 0;     // assembling and writing the cube
+  int exit_code() const;       // 0, 1 (some failed) or 130 (interrupted)
+  std::string line() const;    // "guideway run: 1200 done, 3 failed, 0 pending ... -> OUT"
+};
+
+// Runs the sweep. I/O failures are IoErrors (exit 3); a journal of another job a UsageError.
+// A case that throws or returns failed is recorded as failed with its message.
+SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFunction& run);
+
+// Builds (or rebuilds) the cube of `output` from its journal without computing anything.
+void write_cube_from_journal(const Job& job, const Plan& plan,
+                             const std::vector<OutputInfo>& catalogue,
+                             const std::filesystem::path& output);
+
+}  // namespace guideway

@@ -1,0 +1,561 @@
+// The result cube (cube.h): assembly from the journal in plan order, atomic HDF5 writing with
+// dimension scales, reading back, and merging of shard parts.
+#include "guideway/cube.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "guideway/errors.h"
+#include "guideway/hdf5.h"
+#include "guideway/job.h"
+#include "guideway/journal.h"
+#include "guideway/params.h"
+#include "guideway/sweep.h"
+#include "guideway/units.h"
+#include "guideway/version.h"
+
+namespace guideway {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const char* trailing_name(TrailingDim t) {
+  switch (t) {
+    case TrailingDim::Harmonic:
+      return "harmonic";
+    case TrailingDim::Span:
+      return "span";
+    case TrailingDim::Sample:
+      return "sample";
+    case TrailingDim::None:
+      break;
+  }
+  return "";
+}
+
+TrailingDim trailing_from_name(const std::string& s) {
+  if (s == "harmonic") return TrailingDim::Harmonic;
+  if (s == "span") return TrailingDim::Span;
+  if (s == "sample") return TrailingDim::Sample;
+  return TrailingDim::None;
+}
+
+std::string join(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) {
+    if (!out.empty()) out += ' ';
+    out += w;
+  }
+  return out;
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+std::string iso8601_utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string units_of_parameter(const std::string& name) {
+  const ParamInfo* info = find_parameter(name);
+  if (info == nullptr) return "1";
+  return std::string(si_unit(info->quantity));
+}
+
+CubeCoordinate coordinate_of(const std::string& name, const std::vector<ParamValue>& values) {
+  CubeCoordinate c;
+  c.name = name;
+  c.text = !values.empty() && std::holds_alternative<std::string>(values.front());
+  for (const auto& v : values) {
+    if (c.text)
+      c.texts.push_back(std::holds_alternative<std::string>(v) ? std::get<std::string>(v)
+                                                               : canonical_text(v));
+    else
+      c.numbers.push_back(std::holds_alternative<double>(v) ? std::get<double>(v) : kNaN);
+  }
+  if (!c.text) c.units = units_of_parameter(name);
+  return c;
+}
+
+TrailingDim trailing_of(Trailing t) {
+  switch (t) {
+    case Trailing::Harmonic:
+      return TrailingDim::Harmonic;
+    case Trailing::Span:
+      return TrailingDim::Span;
+    case Trailing::None:
+      break;
+  }
+  return TrailingDim::None;
+}
+
+}  // namespace
+
+std::vector<std::size_t> Cube::shape() const {
+  std::vector<std::size_t> s;
+  for (const auto& d : dims) s.push_back(d.size);
+  return s;
+}
+
+std::size_t Cube::trailing_length(TrailingDim t) const {
+  switch (t) {
+    case TrailingDim::Harmonic:
+      return harmonic;
+    case TrailingDim::Span:
+      return span;
+    case TrailingDim::Sample:
+      return sample;
+    case TrailingDim::None:
+      break;
+  }
+  return 1;
+}
+
+// ---------------------------------------------------------------- assembly
+
+Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
+                   const std::vector<OutputInfo>& catalogue) {
+  Cube cube;
+  for (const auto& d : job.dims) {
+    CubeDim cd;
+    cd.name = d.name;
+    cd.size = d.size();
+    cd.indexed = !(d.members.size() == 1 && d.members.front() == d.name);
+    for (std::size_t m = 0; m < d.members.size(); ++m)
+      cd.coords.push_back(coordinate_of(d.members[m], d.values.at(m)));
+    cube.dims.push_back(std::move(cd));
+  }
+  const std::size_t cells = plan.ids.size();
+
+  // Which outputs: the requested ones, else the study's (coupled-only ones only when the
+  // coupled solver may run).
+  std::vector<const OutputInfo*> chosen;
+  std::vector<std::string> requested;
+  for (const auto& name : job.outputs)
+    if (name != "histories") requested.push_back(name);
+  for (const auto& info : catalogue) {
+    const bool wanted = requested.empty()
+                            ? !(info.coupled_only && job.solver == "partial")
+                            : std::find(requested.begin(), requested.end(), info.name) !=
+                                  requested.end();
+    if (wanted) chosen.push_back(&info);
+  }
+  for (const auto& name : requested) {
+    bool known = false;
+    for (const auto* c : chosen) known = known || c->name == name;
+    if (!known) throw UsageError("output '" + name + "' is not an output of a " + job.study + " study");
+  }
+
+  // Pass 1: trailing lengths (max over cases and outputs) and history names.
+  std::size_t harmonic = 0, span = 0, sample = 0;
+  std::set<std::string> history_names;
+  cube.status.assign(cells, 0);
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (!plan.shard.owns(i)) continue;
+    const Journal::Entry* e = journal.find(plan.ids[i]);
+    if (e == nullptr) continue;
+    const CaseRecord r = journal.read_at(e->offset);
+    for (const auto* info : chosen) {
+      auto it = r.outputs.find(info->name);
+      if (it == r.outputs.end()) continue;
+      if (info->trailing == Trailing::Harmonic) harmonic = std::max(harmonic, it->second.size());
+      if (info->trailing == Trailing::Span) span = std::max(span, it->second.size());
+    }
+    if (job.histories)
+      for (const auto& [name, values] : r.histories) {
+        history_names.insert(name);
+        sample = std::max(sample, values.size());
+      }
+  }
+  bool any_harmonic = false, any_span = false;
+  for (const auto* info : chosen) {
+    any_harmonic = any_harmonic || info->trailing == Trailing::Harmonic;
+    any_span = any_span || info->trailing == Trailing::Span;
+  }
+  cube.harmonic = any_harmonic ? std::max<std::size_t>(harmonic, 1) : 0;
+  cube.span = any_span ? std::max<std::size_t>(span, 1) : 0;
+  cube.sample = history_names.empty() ? 0 : std::max<std::size_t>(sample, 1);
+
+  for (const auto* info : chosen) {
+    CubeVariable v;
+    v.name = info->name;
+    v.units = info->units;
+    v.long_name = info->long_name;
+    v.trailing = trailing_of(info->trailing);
+    v.data.assign(cells * cube.trailing_length(v.trailing), kNaN);
+    cube.outputs.push_back(std::move(v));
+  }
+  for (const auto& name : history_names) {
+    CubeVariable v;
+    v.name = name;
+    v.units = name == "s" ? "m" : "1";
+    v.long_name = "time history: " + name;
+    v.trailing = TrailingDim::Sample;
+    v.data.assign(cells * cube.sample, kNaN);
+    cube.histories.push_back(std::move(v));
+  }
+  cube.case_id = plan.ids;
+  cube.error.assign(cells, "");
+  cube.solver_used.assign(cells, "");
+
+  // Pass 2: fill, in plan order.
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (!plan.shard.owns(i)) continue;
+    const Journal::Entry* e = journal.find(plan.ids[i]);
+    if (e == nullptr) continue;
+    const CaseRecord r = journal.read_at(e->offset);
+    cube.status[i] = static_cast<std::uint8_t>(r.status);
+    cube.error[i] = r.error;
+    cube.solver_used[i] = r.solver_used;
+    auto fill = [&](CubeVariable& v, const std::map<std::string, std::vector<double>>& source) {
+      auto it = source.find(v.name);
+      if (it == source.end()) return;
+      const std::size_t t = cube.trailing_length(v.trailing);
+      const std::size_t n = std::min(t, it->second.size());
+      std::copy_n(it->second.begin(), n, v.data.begin() + static_cast<std::ptrdiff_t>(i * t));
+    };
+    for (auto& v : cube.outputs) fill(v, r.outputs);
+    for (auto& v : cube.histories) fill(v, r.histories);
+  }
+
+  cube.attrs["engine_version"] = engine_version();
+  cube.attrs["git_commit"] = git_commit();
+  cube.attrs["job_sha256"] = job.sha256;
+  cube.attrs["job_yaml"] = job.yaml_text;
+  cube.attrs["job_name"] = job.name;
+  cube.attrs["created"] = iso8601_utc_now();
+  cube.attrs["study"] = job.study;
+  cube.attrs["solver"] = job.solver;
+  if (plan.shard.partial())
+    cube.attrs["shard"] = std::to_string(plan.shard.index) + "/" + std::to_string(plan.shard.count);
+  return cube;
+}
+
+// ---------------------------------------------------------------- writing
+
+namespace {
+
+std::vector<std::int64_t> iota64(std::size_t n, std::int64_t first) {
+  std::vector<std::int64_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = first + static_cast<std::int64_t>(i);
+  return v;
+}
+
+void write_cube_file(const Cube& cube, const std::filesystem::path& path) {
+  h5::Node file = h5::create_file(path);
+  const std::vector<std::size_t> shape = cube.shape();
+
+  std::vector<h5::Node> scales;
+  std::vector<std::string> dim_names;
+  for (const auto& d : cube.dims) {
+    dim_names.push_back(d.name);
+    if (!d.indexed) {
+      const CubeCoordinate& c = d.coords.front();
+      h5::Node s = c.text ? file.write_strings(d.name, {d.size}, c.texts)
+                          : file.write_doubles(d.name, {d.size}, c.numbers);
+      s.make_scale(d.name);
+      if (!c.text) s.set_attr("units", c.units);
+      s.set_attr("long_name", d.name);
+      scales.push_back(std::move(s));
+      continue;
+    }
+    h5::Node s = file.write_int64(d.name, {d.size}, iota64(d.size, 0));
+    s.make_scale(d.name);
+    s.set_attr("units", std::string("1"));
+    std::vector<std::string> members;
+    for (const auto& c : d.coords) members.push_back(c.name);
+    s.set_attr("long_name", "index of " + d.name + " (" + join(members) + ")");
+    s.set_attr("guideway_members", join(members));
+    for (const auto& c : d.coords) {
+      h5::Node m = c.text ? file.write_strings(c.name, {d.size}, c.texts)
+                          : file.write_doubles(c.name, {d.size}, c.numbers);
+      if (!c.text) m.set_attr("units", c.units);
+      m.set_attr("long_name", c.name);
+      m.attach_scale(s, 0);
+    }
+    scales.push_back(std::move(s));
+  }
+  auto trailing_scale = [&](const h5::Node& where, TrailingDim t, std::size_t n,
+                            std::int64_t first) -> h5::Node {
+    h5::Node s = where.write_int64(trailing_name(t), {n}, iota64(n, first));
+    s.make_scale(trailing_name(t));
+    s.set_attr("units", std::string("1"));
+    return s;
+  };
+  h5::Node harmonic_scale, span_scale;
+  if (cube.harmonic > 0) harmonic_scale = trailing_scale(file, TrailingDim::Harmonic, cube.harmonic, 1);
+  if (cube.span > 0) span_scale = trailing_scale(file, TrailingDim::Span, cube.span, 1);
+
+  auto attach_sweep = [&](const h5::Node& d) {
+    for (unsigned a = 0; a < scales.size(); ++a) d.attach_scale(scales[a], a);
+  };
+
+  std::vector<std::string> output_names;
+  for (const auto& v : cube.outputs) {
+    output_names.push_back(v.name);
+    std::vector<std::size_t> dims = shape;
+    if (v.trailing != TrailingDim::None) dims.push_back(cube.trailing_length(v.trailing));
+    h5::Node d = file.write_doubles(v.name, dims, v.data);
+    d.set_attr("units", v.units);
+    d.set_attr("long_name", v.long_name);
+    if (v.trailing != TrailingDim::None) d.set_attr("guideway_trailing", std::string(trailing_name(v.trailing)));
+    attach_sweep(d);
+    if (v.trailing == TrailingDim::Harmonic) d.attach_scale(harmonic_scale, static_cast<unsigned>(shape.size()));
+    if (v.trailing == TrailingDim::Span) d.attach_scale(span_scale, static_cast<unsigned>(shape.size()));
+  }
+
+  {
+    h5::Node st = file.write_uint8("status", shape, cube.status);
+    st.set_attr("long_name", std::string("case status"));
+    st.set_attr("flag_values", std::vector<std::uint8_t>{0, 1, 2});
+    st.set_attr("flag_meanings", std::string("pending done failed"));
+    attach_sweep(st);
+  }
+  {
+    h5::Node d = file.write_strings("case_id", shape, cube.case_id);
+    d.set_attr("long_name", std::string("case id (hash of the canonical parameters)"));
+    attach_sweep(d);
+  }
+  {
+    h5::Node d = file.write_strings("error", shape, cube.error);
+    d.set_attr("long_name", std::string("error message of a failed case"));
+    attach_sweep(d);
+  }
+  {
+    h5::Node d = file.write_strings("solver_used", shape, cube.solver_used);
+    d.set_attr("long_name", std::string("solver that ran the case"));
+    attach_sweep(d);
+  }
+
+  if (!cube.histories.empty()) {
+    h5::Node group = file.create_group("histories");
+    h5::Node sample_scale = trailing_scale(group, TrailingDim::Sample, cube.sample, 0);
+    std::vector<std::size_t> dims = shape;
+    dims.push_back(cube.sample);
+    for (const auto& v : cube.histories) {
+      h5::Node d = group.write_doubles(v.name, dims, v.data);
+      d.set_attr("units", v.units);
+      d.set_attr("long_name", v.long_name);
+      attach_sweep(d);
+      d.attach_scale(sample_scale, static_cast<unsigned>(shape.size()));
+    }
+  }
+
+  file.set_attr("guideway_format", std::int64_t{1});
+  for (const auto& [k, v] : cube.attrs) file.set_attr(k, v);
+  file.set_attr("guideway_dims", join(dim_names));
+  file.set_attr("guideway_outputs", join(output_names));
+}
+
+}  // namespace
+
+void write_cube(const Cube& cube, const std::filesystem::path& path) {
+  const std::filesystem::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
+  try {
+    write_cube_file(cube, tmp);  // every handle is closed when this returns
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw IoError(path.string() + ": cannot move the finished cube into place: " + ec.message());
+  }
+}
+
+// ---------------------------------------------------------------- reading
+
+Cube read_cube(const std::filesystem::path& path) {
+  h5::Node file = h5::open_file_read(path);
+  if (!file.has_attr("guideway_format") || !file.has_attr("guideway_dims"))
+    throw IoError(path.string() + ": not a guideway result cube");
+  if (file.attr_int("guideway_format") != 1)
+    throw IoError(path.string() + ": cube format " + std::to_string(file.attr_int("guideway_format")) +
+                  " is not supported (this engine reads format 1)");
+  Cube cube;
+  for (const char* key : {"engine_version", "git_commit", "job_sha256", "job_yaml", "job_name",
+                          "created", "study", "solver", "shard"})
+    if (file.has_attr(key)) cube.attrs[key] = file.attr_string(key);
+
+  auto read_coord = [&](const std::string& name) {
+    h5::Node d = file.open_dataset(name);
+    CubeCoordinate c;
+    c.name = name;
+    c.text = d.element_kind() == h5::ElementKind::String;
+    if (c.text)
+      c.texts = d.read_strings();
+    else
+      c.numbers = d.read_doubles();
+    if (d.has_attr("units") && !c.text) c.units = d.attr_string("units");
+    return c;
+  };
+  for (const auto& name : split(file.attr_string("guideway_dims"))) {
+    h5::Node s = file.open_dataset(name);
+    CubeDim d;
+    d.name = name;
+    d.size = s.shape().empty() ? 1 : s.shape().front();
+    d.indexed = s.has_attr("guideway_members");
+    if (d.indexed)
+      for (const auto& m : split(s.attr_string("guideway_members"))) d.coords.push_back(read_coord(m));
+    else
+      d.coords.push_back(read_coord(name));
+    cube.dims.push_back(std::move(d));
+  }
+  if (file.has_child("harmonic")) cube.harmonic = file.open_dataset("harmonic").shape().front();
+  if (file.has_child("span")) cube.span = file.open_dataset("span").shape().front();
+  auto read_var = [&](const h5::Node& where, const std::string& name) {
+    h5::Node d = where.open_dataset(name);
+    CubeVariable v;
+    v.name = name;
+    if (d.has_attr("units")) v.units = d.attr_string("units");
+    if (d.has_attr("long_name")) v.long_name = d.attr_string("long_name");
+    if (d.has_attr("guideway_trailing")) v.trailing = trailing_from_name(d.attr_string("guideway_trailing"));
+    v.data = d.read_doubles();
+    return v;
+  };
+  for (const auto& name : split(file.attr_string("guideway_outputs")))
+    cube.outputs.push_back(read_var(file, name));
+  cube.status = file.open_dataset("status").read_uint8();
+  cube.case_id = file.open_dataset("case_id").read_strings();
+  cube.error = file.open_dataset("error").read_strings();
+  cube.solver_used = file.open_dataset("solver_used").read_strings();
+  if (file.has_child("histories")) {
+    h5::Node group = file.open_group("histories");
+    cube.sample = group.open_dataset("sample").shape().front();
+    for (const auto& name : group.children()) {
+      if (name == "sample") continue;
+      CubeVariable v = read_var(group, name);
+      v.trailing = TrailingDim::Sample;
+      cube.histories.push_back(std::move(v));
+    }
+  }
+  return cube;
+}
+
+CubeCounts count_cells(const Cube& cube) {
+  Shard shard;
+  if (auto it = cube.attrs.find("shard"); it != cube.attrs.end()) shard = parse_shard(it->second);
+  CubeCounts c;
+  for (std::size_t i = 0; i < cube.status.size(); ++i) {
+    if (!shard.owns(i)) continue;
+    if (cube.status[i] == 1)
+      ++c.done;
+    else if (cube.status[i] == 2)
+      ++c.failed;
+    else
+      ++c.pending;
+  }
+  return c;
+}
+
+// ---------------------------------------------------------------- merging
+
+namespace {
+
+void merge_variables(std::vector<CubeVariable>& into, const Cube& merged, const Cube& part,
+                     const std::vector<CubeVariable>& from, std::size_t cell) {
+  for (const auto& pv : from) {
+    auto it = std::find_if(into.begin(), into.end(),
+                           [&](const CubeVariable& v) { return v.name == pv.name; });
+    if (it == into.end()) continue;
+    const std::size_t tm = merged.trailing_length(it->trailing);
+    const std::size_t tp = part.trailing_length(pv.trailing);
+    const std::size_t n = std::min(tm, tp);
+    std::copy_n(pv.data.begin() + static_cast<std::ptrdiff_t>(cell * tp), n,
+                it->data.begin() + static_cast<std::ptrdiff_t>(cell * tm));
+  }
+}
+
+}  // namespace
+
+Cube merge_cubes(const std::vector<Cube>& parts, const std::vector<std::string>& part_names,
+                 MergeReport& report) {
+  if (parts.empty()) throw UsageError("merge needs at least one part");
+  const Cube& first = parts.front();
+  auto attr = [](const Cube& c, const char* k) {
+    auto it = c.attrs.find(k);
+    return it == c.attrs.end() ? std::string() : it->second;
+  };
+  for (std::size_t p = 1; p < parts.size(); ++p) {
+    if (attr(parts[p], "job_sha256") != attr(first, "job_sha256"))
+      throw UsageError("cannot merge parts of different jobs: " + part_names[0] + " is job '" +
+                       attr(first, "job_name") + "' (sha256 " +
+                       attr(first, "job_sha256").substr(0, 12) + "...), " + part_names[p] +
+                       " is job '" + attr(parts[p], "job_name") + "' (sha256 " +
+                       attr(parts[p], "job_sha256").substr(0, 12) + "...)");
+    if (!(parts[p].dims == first.dims) || parts[p].case_id != first.case_id)
+      throw UsageError("cannot merge: " + part_names[p] + " has other dimensions or cases than " +
+                       part_names[0] + " (written by another engine version?)");
+  }
+
+  Cube merged;
+  merged.dims = first.dims;
+  merged.attrs = first.attrs;
+  merged.attrs.erase("shard");
+  merged.attrs["created"] = iso8601_utc_now();
+  merged.case_id = first.case_id;
+  const std::size_t cells = first.cells();
+  std::set<std::string> history_names;
+  for (const auto& part : parts) {
+    merged.harmonic = std::max(merged.harmonic, part.harmonic);
+    merged.span = std::max(merged.span, part.span);
+    merged.sample = std::max(merged.sample, part.sample);
+    for (const auto& h : part.histories) history_names.insert(h.name);
+  }
+  for (const auto& v : first.outputs) {
+    CubeVariable m = v;
+    m.data.assign(cells * merged.trailing_length(m.trailing), kNaN);
+    merged.outputs.push_back(std::move(m));
+  }
+  for (const auto& name : history_names) {
+    CubeVariable m;
+    for (const auto& part : parts)
+      for (const auto& h : part.histories)
+        if (h.name == name && m.name.empty()) m = h;
+    m.data.assign(cells * merged.sample, kNaN);
+    merged.histories.push_back(std::move(m));
+  }
+  merged.status.assign(cells, 0);
+  merged.error.assign(cells, "");
+  merged.solver_used.assign(cells, "");
+
+  std::set<std::string> missing, duplicated;
+  for (std::size_t i = 0; i < cells; ++i) {
+    std::size_t owners = 0;
+    for (const auto& part : parts) {
+      if (part.status[i] == 0) continue;
+      if (owners++ > 0) continue;  // first part that finished the cell wins
+      merged.status[i] = part.status[i];
+      merged.error[i] = part.error[i];
+      merged.solver_used[i] = part.solver_used[i];
+      merge_variables(merged.outputs, merged, part, part.outputs, i);
+      merge_variables(merged.histories, merged, part, part.histories, i);
+    }
+    if (owners == 0) missing.insert(merged.case_id[i]);
+    if (owners > 1) duplicated.insert(merged.case_id[i]);
+  }
+  report.missing.assign(missing.begin(), missing.end());
+  report.duplicated.assign(duplicated.begin(), duplicated.end());
+  return merged;
+}
+
+}  // namespace guideway

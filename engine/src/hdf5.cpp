@@ -1,0 +1,348 @@
+// Checked RAII wrapper over the HDF5 C API (hdf5.h).
+#include "guideway/hdf5.h"
+
+#include <hdf5_hl.h>
+
+#include <mutex>
+
+#include "guideway/errors.h"
+
+namespace guideway::h5 {
+
+void silence_library_errors() {
+  static std::once_flag once;
+  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+void Handle::reset() {
+  if (id_ >= 0 && closer_ != nullptr) closer_(id_);
+  id_ = -1;
+  closer_ = nullptr;
+}
+
+namespace {
+
+// Owned helpers for transient HDF5 objects.
+Handle own_space(hid_t id) { return Handle(id, H5Sclose); }
+Handle own_type(hid_t id) { return Handle(id, H5Tclose); }
+Handle own_plist(hid_t id) { return Handle(id, H5Pclose); }
+
+Handle vlen_string_type() {
+  Handle t = own_type(H5Tcopy(H5T_C_S1));
+  if (!t.valid() || H5Tset_size(t.id(), H5T_VARIABLE) < 0 ||
+      H5Tset_cset(t.id(), H5T_CSET_UTF8) < 0)
+    throw IoError("HDF5: cannot create the variable-length string type");
+  return t;
+}
+
+Handle make_space(const std::vector<std::size_t>& dims) {
+  if (dims.empty()) return own_space(H5Screate(H5S_SCALAR));
+  std::vector<hsize_t> d(dims.begin(), dims.end());
+  return own_space(H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr));
+}
+
+std::size_t element_count(const std::vector<std::size_t>& dims) {
+  std::size_t n = 1;
+  for (auto d : dims) n *= d;
+  return n;
+}
+
+Handle group_create_plist() {
+  Handle p = own_plist(H5Pcreate(H5P_GROUP_CREATE));
+  if (p.valid())
+    H5Pset_link_creation_order(p.id(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  return p;
+}
+
+}  // namespace
+
+void Node::fail(const std::string& what) const {
+  std::string where = file_;
+  if (!path_.empty() && path_ != "/") where += ": " + path_;
+  throw IoError(where + ": " + what);
+}
+
+std::string Node::child_path(const std::string& name) const {
+  return (path_.empty() || path_ == "/") ? "/" + name : path_ + "/" + name;
+}
+
+// ---------------------------------------------------------------- attributes
+
+void Node::set_attr(const std::string& name, const std::string& value) const {
+  Handle type = vlen_string_type();
+  Handle space = own_space(H5Screate(H5S_SCALAR));
+  if (H5Aexists(id(), name.c_str()) > 0) H5Adelete(id(), name.c_str());
+  Handle attr(H5Acreate2(id(), name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose);
+  const char* p = value.c_str();
+  if (!attr.valid() || H5Awrite(attr.id(), type.id(), &p) < 0)
+    fail("cannot write attribute '" + name + "'");
+}
+
+void Node::set_attr(const std::string& name, std::int64_t value) const {
+  Handle space = own_space(H5Screate(H5S_SCALAR));
+  if (H5Aexists(id(), name.c_str()) > 0) H5Adelete(id(), name.c_str());
+  Handle attr(H5Acreate2(id(), name.c_str(), H5T_STD_I64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose);
+  if (!attr.valid() || H5Awrite(attr.id(), H5T_NATIVE_INT64, &value) < 0)
+    fail("cannot write attribute '" + name + "'");
+}
+
+void Node::set_attr(const std::string& name, const std::vector<std::uint8_t>& values) const {
+  Handle space = make_space({values.size()});
+  if (H5Aexists(id(), name.c_str()) > 0) H5Adelete(id(), name.c_str());
+  Handle attr(H5Acreate2(id(), name.c_str(), H5T_STD_U8LE, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose);
+  if (!attr.valid() || H5Awrite(attr.id(), H5T_NATIVE_UINT8, values.data()) < 0)
+    fail("cannot write attribute '" + name + "'");
+}
+
+bool Node::has_attr(const std::string& name) const {
+  return H5Aexists(id(), name.c_str()) > 0;
+}
+
+std::string Node::attr_string(const std::string& name) const {
+  Handle attr(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!attr.valid()) fail("missing attribute '" + name + "'");
+  Handle ftype = own_type(H5Aget_type(attr.id()));
+  if (H5Tget_class(ftype.id()) != H5T_STRING) fail("attribute '" + name + "' is not a string");
+  Handle space = own_space(H5Aget_space(attr.id()));
+  if (H5Sget_simple_extent_npoints(space.id()) != 1)
+    fail("attribute '" + name + "' is not a single string");
+  if (H5Tis_variable_str(ftype.id()) > 0) {
+    Handle mtype = vlen_string_type();
+    char* p = nullptr;
+    if (H5Aread(attr.id(), mtype.id(), &p) < 0) fail("cannot read attribute '" + name + "'");
+    std::string out = p != nullptr ? p : "";
+    H5free_memory(p);
+    return out;
+  }
+  const std::size_t size = H5Tget_size(ftype.id());
+  std::string buf(size, '\0');
+  Handle mtype = own_type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(mtype.id(), size);
+  if (H5Aread(attr.id(), mtype.id(), buf.data()) < 0) fail("cannot read attribute '" + name + "'");
+  while (!buf.empty() && buf.back() == '\0') buf.pop_back();
+  return buf;
+}
+
+std::int64_t Node::attr_int(const std::string& name) const {
+  Handle attr(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!attr.valid()) fail("missing attribute '" + name + "'");
+  std::int64_t v = 0;
+  if (H5Aread(attr.id(), H5T_NATIVE_INT64, &v) < 0) fail("cannot read attribute '" + name + "'");
+  return v;
+}
+
+// ---------------------------------------------------------------- children
+
+bool Node::has_child(const std::string& name) const {
+  return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::vector<std::string> Node::children() const {
+  std::vector<std::string> names;
+  H5G_info_t info;
+  if (H5Gget_info(id(), &info) < 0) fail("cannot list members");
+  // Creation order when the group tracks it (our files), else name order.
+  H5_index_t index = H5_INDEX_CRT_ORDER;
+  {
+    char probe[1];
+    if (info.nlinks > 0 &&
+        H5Lget_name_by_idx(id(), ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, 0, probe, 1, H5P_DEFAULT) < 0)
+      index = H5_INDEX_NAME;
+  }
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t len = H5Lget_name_by_idx(id(), ".", index, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (len < 0) fail("cannot list members");
+    std::string name(static_cast<std::size_t>(len) + 1, '\0');
+    H5Lget_name_by_idx(id(), ".", index, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT);
+    name.resize(static_cast<std::size_t>(len));
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
+Node Node::create_group(const std::string& name) const {
+  Handle gcpl = group_create_plist();
+  Handle g(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) fail("cannot create group '" + name + "'");
+  return Node(std::move(g), file_, child_path(name));
+}
+
+Node Node::open_group(const std::string& name) const {
+  Handle g(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) fail("cannot open group '" + name + "'");
+  return Node(std::move(g), file_, child_path(name));
+}
+
+Node Node::open_dataset(const std::string& name) const {
+  Handle d(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.valid()) fail("cannot open dataset '" + name + "'");
+  return Node(std::move(d), file_, child_path(name));
+}
+
+Node Node::create_dataset(const std::string& name, const std::vector<std::size_t>& dims,
+                          hid_t type) const {
+  Handle space = make_space(dims);
+  if (!space.valid()) fail("cannot create dataspace for '" + name + "'");
+  Handle dcpl = own_plist(H5Pcreate(H5P_DATASET_CREATE));
+  if (dcpl.valid()) H5Pset_attr_creation_order(dcpl.id(), H5P_CRT_ORDER_TRACKED);
+  Handle d(H5Dcreate2(id(), name.c_str(), type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+           H5Dclose);
+  if (!d.valid()) fail("cannot create dataset '" + name + "'");
+  return Node(std::move(d), file_, child_path(name));
+}
+
+void Node::write_all(hid_t type, const void* data, const char* what) const {
+  if (H5Dwrite(id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    fail(std::string("cannot write ") + what);
+}
+
+Node Node::write_doubles(const std::string& name, const std::vector<std::size_t>& dims,
+                         const std::vector<double>& data) const {
+  if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
+  Node d = create_dataset(name, dims, H5T_IEEE_F64LE);
+  if (!data.empty()) d.write_all(H5T_NATIVE_DOUBLE, data.data(), "float64 data");
+  return d;
+}
+
+Node Node::write_int64(const std::string& name, const std::vector<std::size_t>& dims,
+                       const std::vector<std::int64_t>& data) const {
+  if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
+  Node d = create_dataset(name, dims, H5T_STD_I64LE);
+  if (!data.empty()) d.write_all(H5T_NATIVE_INT64, data.data(), "int64 data");
+  return d;
+}
+
+Node Node::write_uint8(const std::string& name, const std::vector<std::size_t>& dims,
+                       const std::vector<std::uint8_t>& data) const {
+  if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
+  Node d = create_dataset(name, dims, H5T_STD_U8LE);
+  if (!data.empty()) d.write_all(H5T_NATIVE_UINT8, data.data(), "uint8 data");
+  return d;
+}
+
+Node Node::write_strings(const std::string& name, const std::vector<std::size_t>& dims,
+                         const std::vector<std::string>& data) const {
+  if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
+  Handle type = vlen_string_type();
+  Node d = create_dataset(name, dims, type.id());
+  std::vector<const char*> ptrs;
+  ptrs.reserve(data.size());
+  for (const auto& s : data) ptrs.push_back(s.c_str());
+  if (!ptrs.empty()) d.write_all(type.id(), ptrs.data(), "string data");
+  return d;
+}
+
+// ---------------------------------------------------------------- datasets
+
+std::vector<std::size_t> Node::shape() const {
+  Handle space = own_space(H5Dget_space(id()));
+  if (!space.valid()) fail("cannot read dataspace");
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  if (rank < 0) fail("cannot read dataspace");
+  std::vector<hsize_t> d(static_cast<std::size_t>(rank));
+  if (rank > 0) H5Sget_simple_extent_dims(space.id(), d.data(), nullptr);
+  return {d.begin(), d.end()};
+}
+
+ElementKind Node::element_kind() const {
+  Handle type = own_type(H5Dget_type(id()));
+  switch (H5Tget_class(type.id())) {
+    case H5T_FLOAT:
+      return ElementKind::Float64;
+    case H5T_INTEGER:
+      return H5Tget_size(type.id()) == 1 ? ElementKind::UInt8 : ElementKind::Int64;
+    case H5T_STRING:
+      return ElementKind::String;
+    default:
+      return ElementKind::Other;
+  }
+}
+
+namespace {
+std::size_t npoints(const Node& d) { return element_count(d.shape()); }
+}  // namespace
+
+std::vector<double> Node::read_doubles() const {
+  std::vector<double> out(npoints(*this));
+  if (!out.empty() && H5Dread(id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    fail("cannot read float64 data");
+  return out;
+}
+
+std::vector<std::int64_t> Node::read_int64() const {
+  std::vector<std::int64_t> out(npoints(*this));
+  if (!out.empty() && H5Dread(id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    fail("cannot read integer data");
+  return out;
+}
+
+std::vector<std::uint8_t> Node::read_uint8() const {
+  std::vector<std::uint8_t> out(npoints(*this));
+  if (!out.empty() && H5Dread(id(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    fail("cannot read uint8 data");
+  return out;
+}
+
+std::vector<std::string> Node::read_strings() const {
+  const std::size_t n = npoints(*this);
+  std::vector<std::string> out;
+  out.reserve(n);
+  if (n == 0) return out;
+  Handle ftype = own_type(H5Dget_type(id()));
+  if (H5Tget_class(ftype.id()) != H5T_STRING) fail("dataset is not of strings");
+  if (H5Tis_variable_str(ftype.id()) > 0) {
+    Handle mtype = vlen_string_type();
+    std::vector<char*> ptrs(n, nullptr);
+    if (H5Dread(id(), mtype.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
+      fail("cannot read string data");
+    for (char* p : ptrs) out.emplace_back(p != nullptr ? p : "");
+    Handle space = own_space(H5Dget_space(id()));
+    H5Dvlen_reclaim(mtype.id(), space.id(), H5P_DEFAULT, ptrs.data());
+    return out;
+  }
+  const std::size_t size = H5Tget_size(ftype.id());
+  std::string buf(size * n, '\0');
+  Handle mtype = own_type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(mtype.id(), size);
+  if (H5Dread(id(), mtype.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+    fail("cannot read string data");
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string s = buf.substr(i * size, size);
+    while (!s.empty() && s.back() == '\0') s.pop_back();
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+void Node::make_scale(const std::string& dim_name) const {
+  if (H5DSset_scale(id(), dim_name.c_str()) < 0) fail("cannot make dimension scale");
+}
+
+void Node::attach_scale(const Node& scale, unsigned axis) const {
+  if (H5DSattach_scale(id(), scale.id(), axis) < 0)
+    fail("cannot attach dimension scale " + scale.path());
+}
+
+// ---------------------------------------------------------------- files
+
+Node create_file(const std::filesystem::path& path) {
+  silence_library_errors();
+  Handle fcpl = own_plist(H5Pcreate(H5P_FILE_CREATE));
+  if (fcpl.valid())
+    H5Pset_link_creation_order(fcpl.id(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), H5P_DEFAULT), H5Fclose);
+  if (!f.valid()) throw IoError(path.string() + ": cannot create HDF5 file");
+  return Node(std::move(f), path.string(), "/");
+}
+
+Node open_file_read(const std::filesystem::path& path) {
+  silence_library_errors();
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!f.valid()) throw IoError(path.string() + ": cannot open as an HDF5 file");
+  return Node(std::move(f), path.string(), "/");
+}
+
+}  // namespace guideway::h5

@@ -1,0 +1,290 @@
+// The sweep runner (sweep.h): plan, skip what the journal holds, compute the rest on a TBB pool,
+// journal each result as it completes, assemble the cube in plan order.
+#include "guideway/sweep.h"
+
+#include <oneapi/tbb/parallel_pipeline.h>
+#include <oneapi/tbb/task_arena.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <unordered_set>
+
+#include "guideway/cube.h"
+#include "guideway/errors.h"
+#include "guideway/job.h"
+#include "guideway/journal.h"
+#include "guideway/progress.h"
+
+namespace guideway {
+
+Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  auto bad = [&] {
+    return UsageError("--shard: expected I/N with 1 <= I <= N (e.g. 2/4), got '" + text + "'");
+  };
+  if (slash == std::string::npos || slash == 0 || slash + 1 >= text.size()) throw bad();
+  Shard s;
+  try {
+    std::size_t used = 0;
+    const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+    if (a.find_first_not_of("0123456789") != std::string::npos ||
+        b.find_first_not_of("0123456789") != std::string::npos)
+      throw bad();
+    s.index = std::stoul(a, &used);
+    s.count = std::stoul(b, &used);
+  } catch (const UsageError&) {
+    throw;
+  } catch (const std::exception&) {
+    throw bad();
+  }
+  if (s.count < 1 || s.index < 1 || s.index > s.count) throw bad();
+  return s;
+}
+
+std::size_t Plan::owned_cells() const {
+  if (shard.count <= 1) return ids.size();
+  const std::size_t n = ids.size();
+  return n / shard.count + (n % shard.count > shard.index - 1 ? 1 : 0);
+}
+
+Plan make_plan(const Job& job, Shard shard) {
+  Plan plan;
+  plan.shard = shard;
+  const std::size_t n = job.case_count();
+  plan.ids.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) plan.ids.push_back(job.case_id(i));
+  return plan;
+}
+
+std::string plan_fingerprint(const Plan& plan) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  auto mix = [&](const std::string& s) {
+    for (unsigned char c : s) {
+      h ^= c;
+      h *= 0x100000001b3ull;
+    }
+    h ^= 0xFF;
+    h *= 0x100000001b3ull;
+  };
+  mix("shard " + std::to_string(plan.shard.index) + "/" + std::to_string(plan.shard.count));
+  for (const auto& id : plan.ids) mix(id);
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, h);
+  return buf;
+}
+
+std::filesystem::path default_output(const Job& job, Shard shard) {
+  std::string file = job.name;
+  if (shard.partial())
+    file += ".part-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count);
+  return std::filesystem::path("results") / (file + ".h5");
+}
+
+int SweepSummary::exit_code() const {
+  if (interrupted) return kExitInterrupted;
+  return failed > 0 ? kExitCasesFailed : kExitOk;
+}
+
+std::string SweepSummary::line() const {
+  std::ostringstream out;
+  out << done << " done, " << failed << " failed, " << pending << " pending of " << planned
+      << " (" << computed << " computed now";
+  if (run_seconds > 0) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, ", %.1f cases/s", static_cast<double>(computed) / run_seconds);
+    out << rate;
+  }
+  out << ")";
+  if (interrupted) out << "; interrupted: run the same command again to resume";
+  return out.str();
+}
+
+void write_cube_from_journal(const Job& job, const Plan& plan,
+                             const std::vector<OutputInfo>& catalogue,
+                             const std::filesystem::path& output) {
+  auto journal = Journal::open_read(journal_path_for(output));
+  write_cube(assemble_cube(job, plan, *journal, catalogue), output);
+}
+
+namespace {
+
+void prepare_output_dir(const std::filesystem::path& output) {
+  const auto dir = output.parent_path().empty() ? std::filesystem::path(".") : output.parent_path();
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw IoError("cannot create output directory " + dir.string() + ": " + ec.message());
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw IoError("cannot write to output directory " + dir.string() + ": permission denied");
+}
+
+struct Computed {
+  std::size_t flat = 0;
+  CaseRecord record;
+};
+
+CaseRecord record_of(const std::string& id, CaseResult&& r) {
+  CaseRecord rec;
+  rec.case_id = id;
+  rec.status = r.status == CaseStatus::Done ? CaseStatus::Done : CaseStatus::Failed;
+  rec.solver_used = std::move(r.solver_used);
+  rec.error = std::move(r.error);
+  if (r.status == CaseStatus::Pending && rec.error.empty())
+    rec.error = "internal: the case returned no status";
+  if (rec.status == CaseStatus::Failed && rec.error.empty()) rec.error = "failed (no message)";
+  rec.outputs = std::move(r.outputs);
+  rec.histories = std::move(r.histories);
+  return rec;
+}
+
+}  // namespace
+
+SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFunction& run) {
+  std::ostream& log = options.log != nullptr ? *options.log : std::cerr;
+  if (options.jobs < 1) throw UsageError("-j: expected at least 1 worker, got " + std::to_string(options.jobs));
+  const std::filesystem::path output = options.output;
+  prepare_output_dir(output);
+  OutputLock lock(output);
+  const auto journal_file = journal_path_for(output);
+  if (options.fresh) {
+    std::error_code ec;
+    std::filesystem::remove(journal_file, ec);
+    std::filesystem::remove(output, ec);
+  }
+
+  const Plan plan = make_plan(job, options.shard);
+  JournalHeader header;
+  header.job_sha256 = job.sha256;
+  header.plan_fingerprint = plan_fingerprint(plan);
+  header.planned_cases = plan.owned_cells();
+  auto journal = Journal::open_for_append(journal_file, header, log);
+
+  // What to compute: owned cells whose id is not finished (nor failed, unless retried), each id once.
+  std::vector<std::size_t> todo;
+  {
+    std::unordered_set<std::string> scheduled;
+    for (std::size_t i = 0; i < plan.ids.size(); ++i) {
+      if (!plan.shard.owns(i)) continue;
+      const auto* e = journal->find(plan.ids[i]);
+      if (e != nullptr && (e->status == CaseStatus::Done || !options.retry_failed)) continue;
+      if (scheduled.insert(plan.ids[i]).second) todo.push_back(i);
+    }
+  }
+
+  SweepSummary summary;
+  summary.planned = plan.owned_cells();
+  std::size_t finished = 0, failed = 0;
+  for (std::size_t i = 0; i < plan.ids.size(); ++i) {
+    if (!plan.shard.owns(i)) continue;
+    const auto* e = journal->find(plan.ids[i]);
+    if (e != nullptr && (e->status == CaseStatus::Done || !options.retry_failed)) {
+      ++finished;
+      if (e->status == CaseStatus::Failed) ++failed;
+    }
+  }
+  Progress progress(log, options.progress && !options.quiet, summary.planned, finished);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t next = 0;
+  double journal_seconds = 0;
+  auto stopping = [&] { return options.stop != nullptr && options.stop->load(); };
+  tbb::task_arena arena(options.jobs);
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        static_cast<std::size_t>(options.jobs) * 4,
+        tbb::make_filter<void, std::size_t>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& fc) -> std::size_t {
+              if (next >= todo.size() || stopping()) {
+                fc.stop();
+                return 0;
+              }
+              return todo[next++];
+            }) &
+            tbb::make_filter<std::size_t, Computed>(
+                tbb::filter_mode::parallel,
+                [&](std::size_t flat) {
+                  Computed c;
+                  c.flat = flat;
+                  CaseResult r;
+                  try {
+                    r = run(job.case_spec(flat));
+                  } catch (const std::exception& e) {
+                    r = CaseResult{};
+                    r.status = CaseStatus::Failed;
+                    r.error = e.what();
+                  } catch (...) {
+                    r = CaseResult{};
+                    r.status = CaseStatus::Failed;
+                    r.error = "unknown exception";
+                  }
+                  c.record = record_of(plan.ids[flat], std::move(r));
+                  return c;
+                }) &
+            // The one writer: appends in completion order; the cube is assembled in plan order.
+            tbb::make_filter<Computed, void>(
+                tbb::filter_mode::serial_out_of_order, [&](const Computed& c) {
+                  const auto w0 = std::chrono::steady_clock::now();
+                  journal->append(c.record);
+                  journal_seconds +=
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+                  ++finished;
+                  ++summary.computed;
+                  if (c.record.status == CaseStatus::Failed) ++failed;
+                  progress.update(finished, failed);
+                }));
+  });
+  summary.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.journal_seconds = journal_seconds;
+  progress.finish();
+  journal->sync();
+  summary.interrupted = next < todo.size();
+
+  if (!summary.interrupted) {
+    const auto c0 = std::chrono::steady_clock::now();
+    write_cube(assemble_cube(job, plan, *journal, options.catalogue), output);
+    summary.cube_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+  }
+  // Counts over cells (a duplicated id fills several cells).
+  summary.done = summary.failed = summary.pending = 0;
+  for (std::size_t i = 0; i < plan.ids.size(); ++i) {
+    if (!plan.shard.owns(i)) continue;
+    const auto* e = journal->find(plan.ids[i]);
+    if (e == nullptr)
+      ++summary.pending;
+    else if (e->status == CaseStatus::Done)
+      ++summary.done;
+    else
+      ++summary.failed;
+  }
+  return summary;
+}
+
+// `guideway plan`'s "already done" (journal.h).
+std::size_t count_finished(const Job& job, const std::filesystem::path& output) {
+  std::error_code ec;
+  const auto jp = journal_path_for(output);
+  if (std::filesystem::exists(jp, ec)) {
+    auto journal = Journal::open_read(jp);
+    if (journal->header().job_sha256 != job.sha256) return 0;
+    std::size_t n = 0;
+    const std::size_t cases = job.case_count();
+    for (std::size_t i = 0; i < cases; ++i)
+      if (journal->find(job.case_id(i)) != nullptr) ++n;
+    return n;
+  }
+  if (std::filesystem::exists(output, ec)) {
+    const Cube cube = read_cube(output);
+    auto it = cube.attrs.find("job_sha256");
+    if (it == cube.attrs.end() || it->second != job.sha256) return 0;
+    const CubeCounts c = count_cells(cube);
+    return c.done + c.failed;
+  }
+  return 0;
+}
+
+}  // namespace guideway

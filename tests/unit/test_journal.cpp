@@ -1,0 +1,226 @@
+// The run journal (journal.h): round trip, torn-tail recovery, mid-file corruption, job mismatch,
+// and the output lock. Contract: helper brief item 2 / docs/cube-format.md "Journal".
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "guideway/errors.h"
+#include "guideway/journal.h"
+#include "sweep_fixtures.h"
+// gtest after the engine headers: <signal.h> defines a macro `si_value` that units.h uses.
+#include <gtest/gtest.h>
+
+using namespace guideway;
+using guideway::testing::ScratchDir;
+
+namespace {
+
+JournalHeader header_of(const std::string& sha = std::string(64, 'a')) {
+  return JournalHeader{sha, "0123456789abcdef", 3};
+}
+
+CaseRecord record(const std::string& id, double v, CaseStatus status = CaseStatus::Done) {
+  CaseRecord r;
+  r.case_id = id;
+  r.status = status;
+  r.solver_used = "partial";
+  if (status == CaseStatus::Failed) r.error = "diverged at step " + std::to_string(static_cast<int>(v));
+  r.outputs["Ym"] = {v};
+  r.outputs["af"] = {v, -v, std::nan("")};
+  r.histories["s"] = {0.0, 0.25, 0.5};
+  return r;
+}
+
+void flip_byte(const std::filesystem::path& p, std::uintmax_t offset) {
+  std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(offset));
+  char c = 0;
+  f.read(&c, 1);
+  c = static_cast<char>(c ^ 0x5A);
+  f.seekp(static_cast<std::streamoff>(offset));
+  f.write(&c, 1);
+}
+
+}  // namespace
+
+// The standard CRC-32 check value (IEEE 802.3 / zlib): crc32("123456789") = 0xCBF43926.
+TEST(Crc32, MatchesTheStandardCheckValue) {
+  const std::string s = "123456789";
+  EXPECT_EQ(crc32(s.data(), s.size()), 0xCBF43926u);
+  EXPECT_EQ(crc32(s.data() + 4, 5, crc32(s.data(), 4)), 0xCBF43926u);  // chained
+  EXPECT_EQ(crc32("", 0), 0u);
+}
+
+TEST(Journal, RoundTripsRecordsBitForBit) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  std::ostringstream warnings;
+  {
+    auto j = Journal::open_for_append(path, header_of(), warnings);
+    j->append(record("id-1", 1.5));
+    j->append(record("id-2", 2.5, CaseStatus::Failed));
+    j->append(record("id-3", -0.0));
+  }
+  EXPECT_EQ(warnings.str(), "");
+  auto j = Journal::open_read(path);
+  EXPECT_EQ(j->header().job_sha256, std::string(64, 'a'));
+  EXPECT_EQ(j->header().plan_fingerprint, "0123456789abcdef");
+  EXPECT_EQ(j->header().planned_cases, 3u);
+  ASSERT_EQ(j->record_count(), 3u);
+  ASSERT_NE(j->find("id-2"), nullptr);
+  EXPECT_EQ(j->find("id-2")->status, CaseStatus::Failed);
+  EXPECT_EQ(j->find("nope"), nullptr);
+  const CaseRecord r2 = j->read_at(j->find("id-2")->offset);
+  EXPECT_EQ(r2.error, "diverged at step 2");
+  EXPECT_EQ(r2.solver_used, "partial");
+  const CaseRecord r3 = j->read_at(j->find("id-3")->offset);
+  ASSERT_EQ(r3.outputs.at("af").size(), 3u);
+  EXPECT_TRUE(std::signbit(r3.outputs.at("Ym")[0]));  // -0.0 kept bit for bit
+  EXPECT_TRUE(std::isnan(r3.outputs.at("af")[2]));
+  EXPECT_EQ(r3.histories.at("s"), (std::vector<double>{0.0, 0.25, 0.5}));
+  std::vector<std::string> order;
+  j->for_each_record([&](const CaseRecord& r) { order.push_back(r.case_id); });
+  EXPECT_EQ(order, (std::vector<std::string>{"id-1", "id-2", "id-3"}));
+}
+
+TEST(Journal, AppendingResumesAfterReopen) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  std::ostringstream w;
+  { Journal::open_for_append(path, header_of(), w)->append(record("a", 1)); }
+  { Journal::open_for_append(path, header_of(), w)->append(record("b", 2)); }
+  auto j = Journal::open_read(path);
+  EXPECT_EQ(j->record_count(), 2u);
+  EXPECT_EQ(j->read_at(j->find("b")->offset).outputs.at("Ym")[0], 2.0);
+}
+
+// A failed case retried: the later record of the id wins.
+TEST(Journal, LastRecordOfAnIdWins) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  std::ostringstream w;
+  auto j = Journal::open_for_append(path, header_of(), w);
+  j->append(record("a", 1, CaseStatus::Failed));
+  j->append(record("a", 4, CaseStatus::Done));
+  EXPECT_EQ(j->find("a")->status, CaseStatus::Done);
+  EXPECT_EQ(j->index().size(), 1u);
+  EXPECT_EQ(j->record_count(), 2u);
+}
+
+// Killed while writing: the torn last record is cut away with a warning, the rest is kept.
+TEST(Journal, TornLastRecordIsTruncatedWithAWarning) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  std::ostringstream w;
+  std::uintmax_t after_two = 0;
+  {
+    auto j = Journal::open_for_append(path, header_of(), w);
+    j->append(record("a", 1));
+    j->append(record("b", 2));
+    after_two = std::filesystem::file_size(path);
+    j->append(record("c", 3));
+  }
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 7);
+  std::ostringstream warnings;
+  auto j = Journal::open_for_append(path, header_of(), warnings);
+  EXPECT_NE(warnings.str().find("dropped a torn last record"), std::string::npos) << warnings.str();
+  EXPECT_NE(warnings.str().find("its case will run again"), std::string::npos);
+  EXPECT_EQ(j->record_count(), 2u);
+  EXPECT_EQ(j->find("c"), nullptr);
+  EXPECT_EQ(std::filesystem::file_size(path), after_two);
+  j->append(record("c", 3));  // and appending continues cleanly after the cut
+  j.reset();
+  EXPECT_EQ(Journal::open_read(path)->record_count(), 3u);
+}
+
+TEST(Journal, CorruptLastRecordIsDroppedToo) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  std::ostringstream w;
+  {
+    auto j = Journal::open_for_append(path, header_of(), w);
+    j->append(record("a", 1));
+    j->append(record("b", 2));
+  }
+  flip_byte(path, std::filesystem::file_size(path) - 3);  // inside b's payload: CRC mismatch
+  std::ostringstream warnings;
+  auto j = Journal::open_for_append(path, header_of(), warnings);
+  EXPECT_NE(warnings.str().find("dropped a torn last record"), std::string::npos);
+  EXPECT_EQ(j->record_count(), 1u);
+}
+
+// Damage followed by valid records is not an interruption: refuse, do not silently lose data.
+TEST(Journal, CorruptionInTheMiddleIsAnIoError) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  std::ostringstream w;
+  std::uintmax_t first_end = 0;
+  {
+    auto j = Journal::open_for_append(path, header_of(), w);
+    j->append(record("a", 1));
+    first_end = std::filesystem::file_size(path);
+    j->append(record("b", 2));
+    j->append(record("c", 3));
+  }
+  flip_byte(path, first_end - 2);  // inside record a
+  const auto size_before = std::filesystem::file_size(path);
+  try {
+    Journal::open_for_append(path, header_of(), w);
+    FAIL() << "expected an IoError";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("corrupt journal record at byte"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("followed by more data"), std::string::npos);
+  }
+  EXPECT_EQ(std::filesystem::file_size(path), size_before);  // nothing truncated
+  EXPECT_THROW(Journal::open_read(path), IoError);
+}
+
+TEST(Journal, RefusesAJournalOfAnotherJob) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  std::ostringstream w;
+  { Journal::open_for_append(path, header_of(std::string(64, 'a')), w); }
+  try {
+    Journal::open_for_append(path, header_of(std::string(64, 'b')), w);
+    FAIL() << "expected a UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("belongs to another job"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--fresh"), std::string::npos);
+  }
+}
+
+TEST(Journal, NotAJournalIsAnIoError) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  std::ofstream(path) << "hello, this is not a journal";
+  try {
+    Journal::open_read(path);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a guideway journal"), std::string::npos);
+  }
+}
+
+// Two runs on one output: the second is refused with the holder's pid (contract: exit 3).
+TEST(OutputLock, SecondHolderIsRefusedNamingThePid) {
+  ScratchDir dir("lock");
+  const auto out = dir / "out.h5";
+  OutputLock first(out);
+  try {
+    OutputLock second(out);
+    FAIL() << "expected an IoError";
+  } catch (const IoError& e) {
+    const std::string expected = "another guideway run holds " + (dir / "out.h5.lock").string() +
+                                 " (pid " + std::to_string(::getpid()) + ")";
+    EXPECT_EQ(std::string(e.what()), expected);
+  }
+}
+
+TEST(OutputLock, IsReleasedWithItsOwner) {
+  ScratchDir dir("lock");
+  const auto out = dir / "out.h5";
+  { OutputLock first(out); }
+  EXPECT_NO_THROW(OutputLock again(out));
+}
