@@ -204,7 +204,7 @@ Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
   for (const auto& name : history_names) {
     CubeVariable v;
     v.name = name;
-    v.units = name == "s" ? "m" : "1";
+    v.units = "1";  // the engine's histories are in the report's nondimensional units
     v.long_name = "time history: " + name;
     v.trailing = TrailingDim::Sample;
     v.data.assign(cells * cube.sample, kNaN);
@@ -302,8 +302,15 @@ void write_cube_file(const Cube& cube, const std::filesystem::path& path) {
   if (cube.harmonic > 0) harmonic_scale = trailing_scale(file, TrailingDim::Harmonic, cube.harmonic, 1);
   if (cube.span > 0) span_scale = trailing_scale(file, TrailingDim::Span, cube.span, 1);
 
+  // Zip/list members as CF auxiliary coordinates, so xarray lists them under coords.
+  std::vector<std::string> aux;
+  for (const auto& d : cube.dims)
+    if (d.indexed)
+      for (const auto& c : d.coords) aux.push_back(c.name);
+  const std::string coordinates = join(aux);
   auto attach_sweep = [&](const h5::Node& d) {
     for (unsigned a = 0; a < scales.size(); ++a) d.attach_scale(scales[a], a);
+    if (!coordinates.empty()) d.set_attr("coordinates", coordinates);
   };
 
   std::vector<std::string> output_names;

@@ -122,6 +122,20 @@ void prepare_output_dir(const std::filesystem::path& output) {
     throw IoError("cannot write to output directory " + dir.string() + ": permission denied");
 }
 
+// Temporary cubes/journals of a run killed while writing them (OUT.h5.tmp-<pid>,
+// OUT.h5.journal.tmp-<pid>). We hold the output's lock, so no live run owns them.
+void remove_stale_temporaries(const std::filesystem::path& output) {
+  const auto dir = output.parent_path().empty() ? std::filesystem::path(".") : output.parent_path();
+  const std::string cube_prefix = output.filename().string() + ".tmp-";
+  const std::string journal_prefix = output.filename().string() + ".journal.tmp-";
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(cube_prefix, 0) == 0 || name.rfind(journal_prefix, 0) == 0)
+      std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 struct Computed {
   std::size_t flat = 0;
   CaseRecord record;
@@ -149,6 +163,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
   const std::filesystem::path output = options.output;
   prepare_output_dir(output);
   OutputLock lock(output);
+  remove_stale_temporaries(output);
   const auto journal_file = journal_path_for(output);
   if (options.fresh) {
     std::error_code ec;

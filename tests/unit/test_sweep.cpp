@@ -27,66 +27,6 @@ using guideway::testing::make_test_job;
 using guideway::testing::test_catalogue;
 
 
-// TEMPORARY weak stand-ins for the job expansion (branch `jobs`) and the parameter catalogue
-// (main), so these tests link before those land; strong definitions take precedence once merged.
-namespace guideway {
-
-__attribute__((weak)) std::vector<std::size_t> Job::shape() const {
-  std::vector<std::size_t> s;
-  for (const auto& d : dims) s.push_back(d.size());
-  return s;
-}
-
-__attribute__((weak)) std::size_t Job::case_count() const {
-  std::size_t n = 1;
-  for (const auto& d : dims) n *= d.size();
-  return n;
-}
-
-__attribute__((weak)) std::vector<std::size_t> Job::unravel(std::size_t flat) const {
-  std::vector<std::size_t> idx(dims.size());
-  for (std::size_t a = dims.size(); a-- > 0;) {
-    idx[a] = flat % dims[a].size();
-    flat /= dims[a].size();
-  }
-  return idx;
-}
-
-__attribute__((weak)) CaseSpec Job::case_spec(std::size_t flat) const {
-  CaseSpec spec;
-  spec.study = study;
-  spec.solver = solver;
-  spec.params = fixed;
-  spec.histories = histories;
-  const auto idx = unravel(flat);
-  for (std::size_t a = 0; a < dims.size(); ++a)
-    for (std::size_t m = 0; m < dims[a].members.size(); ++m)
-      spec.params[dims[a].members[m]] = dims[a].values[m][idx[a]];
-  return spec;
-}
-
-__attribute__((weak)) std::string canonical_text(const ParamValue& value) {
-  if (const auto* s = std::get_if<std::string>(&value)) return *s;
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", std::get<double>(value));
-  return buf;
-}
-
-__attribute__((weak)) std::string Job::case_id(std::size_t flat) const {
-  const CaseSpec spec = case_spec(flat);
-  std::string text = spec.study + "|" + spec.solver;
-  for (const auto& [k, v] : spec.params) text += "|" + k + "=" + canonical_text(v);
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-__attribute__((weak)) const ParamInfo* find_parameter(std::string_view) { return nullptr; }
-__attribute__((weak)) std::string_view si_unit(Quantity) { return "1"; }
-
-}  // namespace guideway
 
 namespace {
 
