@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "guideway/errors.h"
 #include "guideway/hdf5.h"
@@ -162,36 +163,16 @@ Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
     if (!known) throw UsageError("output '" + name + "' is not an output of a " + job.study + " study");
   }
 
-  // Pass 1: trailing lengths (max over cases and outputs) and history names.
-  std::size_t harmonic = 0, span = 0, sample = 0;
-  std::set<std::string> history_names;
-  cube.status.assign(cells, 0);
-  for (std::size_t i = 0; i < cells; ++i) {
-    if (!plan.shard.owns(i)) continue;
-    const Journal::Entry* e = journal.find(plan.ids[i]);
-    if (e == nullptr) continue;
-    const CaseRecord r = journal.read_at(e->offset);
-    for (const auto* info : chosen) {
-      auto it = r.outputs.find(info->name);
-      if (it == r.outputs.end()) continue;
-      if (info->trailing == Trailing::Harmonic) harmonic = std::max(harmonic, it->second.size());
-      if (info->trailing == Trailing::Span) span = std::max(span, it->second.size());
-    }
-    if (job.histories)
-      for (const auto& [name, values] : r.histories) {
-        history_names.insert(name);
-        sample = std::max(sample, values.size());
-      }
-  }
   bool any_harmonic = false, any_span = false;
   for (const auto* info : chosen) {
     any_harmonic = any_harmonic || info->trailing == Trailing::Harmonic;
     any_span = any_span || info->trailing == Trailing::Span;
   }
-  cube.harmonic = any_harmonic ? std::max<std::size_t>(harmonic, 1) : 0;
-  cube.span = any_span ? std::max<std::size_t>(span, 1) : 0;
-  cube.sample = history_names.empty() ? 0 : std::max<std::size_t>(sample, 1);
-
+  // Trailing lengths start at 1 and grow (re-striding the arrays) when a longer case appears:
+  // the result is max over cases, whatever the order records are read in.
+  cube.harmonic = any_harmonic ? 1 : 0;
+  cube.span = any_span ? 1 : 0;
+  cube.sample = 0;
   for (const auto* info : chosen) {
     CubeVariable v;
     v.name = info->name;
@@ -201,38 +182,87 @@ Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
     v.data.assign(cells * cube.trailing_length(v.trailing), kNaN);
     cube.outputs.push_back(std::move(v));
   }
-  for (const auto& name : history_names) {
-    CubeVariable v;
-    v.name = name;
-    v.units = "1";  // the engine's histories are in the report's nondimensional units
-    v.long_name = "time history: " + name;
-    v.trailing = TrailingDim::Sample;
-    v.data.assign(cells * cube.sample, kNaN);
-    cube.histories.push_back(std::move(v));
-  }
+  std::map<std::string, CubeVariable> histories;  // sorted by name
+  cube.status.assign(cells, 0);
   cube.case_id = plan.ids;
   cube.error.assign(cells, "");
   cube.solver_used.assign(cells, "");
 
-  // Pass 2: fill, in plan order.
-  for (std::size_t i = 0; i < cells; ++i) {
-    if (!plan.shard.owns(i)) continue;
-    const Journal::Entry* e = journal.find(plan.ids[i]);
-    if (e == nullptr) continue;
-    const CaseRecord r = journal.read_at(e->offset);
-    cube.status[i] = static_cast<std::uint8_t>(r.status);
-    cube.error[i] = r.error;
-    cube.solver_used[i] = r.solver_used;
-    auto fill = [&](CubeVariable& v, const std::map<std::string, std::vector<double>>& source) {
+  auto restride = [&](CubeVariable& v, std::size_t old_t, std::size_t new_t) {
+    std::vector<double> data(cells * new_t, kNaN);
+    for (std::size_t i = 0; i < cells; ++i)
+      std::copy_n(v.data.begin() + static_cast<std::ptrdiff_t>(i * old_t), old_t,
+                  data.begin() + static_cast<std::ptrdiff_t>(i * new_t));
+    v.data = std::move(data);
+  };
+  auto grow = [&](TrailingDim t, std::size_t needed) {
+    std::size_t& current = t == TrailingDim::Harmonic ? cube.harmonic
+                           : t == TrailingDim::Span   ? cube.span
+                                                      : cube.sample;
+    if (needed <= current) return;
+    for (auto& v : cube.outputs)
+      if (v.trailing == t) restride(v, current, needed);
+    if (t == TrailingDim::Sample)
+      for (auto& [name, v] : histories) restride(v, current, needed);
+    current = needed;
+  };
+
+  // Cells of each id (an id may fill several cells), owned by this shard.
+  std::unordered_map<std::string, std::size_t> first_cell;
+  std::vector<std::size_t> next_cell(cells, cells);
+  {
+    std::unordered_map<std::string, std::size_t> last_cell;
+    for (std::size_t i = 0; i < cells; ++i) {
+      if (!plan.shard.owns(i)) continue;
+      auto [it, inserted] = last_cell.try_emplace(plan.ids[i], i);
+      if (inserted)
+        first_cell.emplace(plan.ids[i], i);
+      else {
+        next_cell[it->second] = i;
+        it->second = i;
+      }
+    }
+  }
+
+  // One sequential pass over the journal: the latest record of each id into its cells.
+  journal.for_each_latest([&](const CaseRecord& r) {
+    auto cell = first_cell.find(r.case_id);
+    if (cell == first_cell.end()) return;  // not in this plan
+    for (const auto& v : cube.outputs) {
+      if (v.trailing == TrailingDim::None) continue;
+      auto it = r.outputs.find(v.name);
+      if (it != r.outputs.end()) grow(v.trailing, it->second.size());
+    }
+    if (job.histories)
+      for (const auto& [name, values] : r.histories) {
+        grow(TrailingDim::Sample, std::max<std::size_t>(values.size(), 1));
+        if (!histories.count(name)) {
+          CubeVariable v;
+          v.name = name;
+          v.units = "1";  // the engine's histories are in the report's nondimensional units
+          v.long_name = "time history: " + name;
+          v.trailing = TrailingDim::Sample;
+          v.data.assign(cells * cube.sample, kNaN);
+          histories.emplace(name, std::move(v));
+        }
+      }
+    auto fill = [&](CubeVariable& v, const std::map<std::string, std::vector<double>>& source,
+                    std::size_t i) {
       auto it = source.find(v.name);
       if (it == source.end()) return;
       const std::size_t t = cube.trailing_length(v.trailing);
       const std::size_t n = std::min(t, it->second.size());
       std::copy_n(it->second.begin(), n, v.data.begin() + static_cast<std::ptrdiff_t>(i * t));
     };
-    for (auto& v : cube.outputs) fill(v, r.outputs);
-    for (auto& v : cube.histories) fill(v, r.histories);
-  }
+    for (std::size_t i = cell->second; i < cells; i = next_cell[i]) {
+      cube.status[i] = static_cast<std::uint8_t>(r.status);
+      cube.error[i] = r.error;
+      cube.solver_used[i] = r.solver_used;
+      for (auto& v : cube.outputs) fill(v, r.outputs, i);
+      for (auto& [name, v] : histories) fill(v, r.histories, i);
+    }
+  });
+  for (auto& [name, v] : histories) cube.histories.push_back(std::move(v));
 
   cube.attrs["engine_version"] = engine_version();
   cube.attrs["git_commit"] = git_commit();

@@ -182,6 +182,31 @@ bool read_fully(int fd, void* out, std::size_t size, std::uint64_t offset) {
   return true;
 }
 
+// Sequential reads through a window of a few MiB: one read(2) per window, not per record.
+class WindowReader {
+ public:
+  WindowReader(int fd, std::uint64_t size) : fd_(fd), size_(size) {}
+  // Pointer to [offset, offset + len) or nullptr when the file is shorter.
+  const char* get(std::uint64_t offset, std::size_t len) {
+    if (offset + len > size_) return nullptr;
+    if (offset < start_ || offset + len > start_ + buf_.size()) {
+      const std::size_t want = static_cast<std::size_t>(
+          std::min<std::uint64_t>(size_ - offset, std::max<std::size_t>(len, kWindow)));
+      buf_.resize(want);
+      if (!read_fully(fd_, buf_.data(), want, offset)) return nullptr;
+      start_ = offset;
+    }
+    return buf_.data() + (offset - start_);
+  }
+
+ private:
+  static constexpr std::size_t kWindow = 4u << 20;
+  int fd_;
+  std::uint64_t size_;
+  std::uint64_t start_ = 0;
+  std::string buf_;
+};
+
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
@@ -283,25 +308,23 @@ void Journal::load(bool writable, std::ostream* warnings, const std::string& lab
   begin_ = offset;
 
   // Records.
-  std::string payload;
+  WindowReader reader(fd_, size);
   while (offset < size) {
     const std::uint64_t remaining = size - offset;
-    unsigned char prefix[8];
-    if (remaining < 8 || !read_fully(fd_, prefix, 8, offset)) break;  // torn prefix
+    const char* prefix = remaining < 8 ? nullptr : reader.get(offset, 8);
+    if (prefix == nullptr) break;  // torn prefix
     Decoder pd(prefix, 8);
     const std::uint32_t len = pd.u32();
     const std::uint32_t crc = pd.u32();
     if (static_cast<std::uint64_t>(len) > remaining - 8) break;  // torn payload
     const bool last = offset + 8 + len == size;
     bool good = len > 0 && len <= kMaxPayload;
-    if (good) {
-      payload.resize(len);
-      good = read_fully(fd_, payload.data(), len, offset + 8) && crc32(payload.data(), len) == crc;
-    }
+    const char* payload = good ? reader.get(offset + 8, len) : nullptr;
+    good = good && payload != nullptr && crc32(payload, len) == crc;
     CaseRecord r;
     if (good) {
       // The index needs id and status only; the rest is checked by the CRC.
-      Decoder rd(payload.data(), payload.size());
+      Decoder rd(payload, len);
       good = rd.u8() == kKindCase;
       r.case_id = rd.str();
       const std::uint8_t status = rd.u8();
@@ -404,16 +427,35 @@ CaseRecord Journal::read_at(std::uint64_t offset) const {
   return r;
 }
 
-void Journal::for_each_record(const std::function<void(const CaseRecord&)>& visit) const {
-  // Walk the file in order (duplicates included) by the length prefixes.
-  for (std::uint64_t offset = begin_; offset < end_;) {
-    unsigned char prefix[4];
-    if (!read_fully(fd_, prefix, 4, offset)) break;
-    Decoder pd(prefix, 4);
+namespace {
+void walk(int fd, std::uint64_t begin, std::uint64_t end, const std::filesystem::path& path,
+          const std::function<void(const CaseRecord&, std::uint64_t)>& visit) {
+  WindowReader reader(fd, end);
+  for (std::uint64_t offset = begin; offset < end;) {
+    const char* prefix = reader.get(offset, 8);
+    if (prefix == nullptr) break;
+    Decoder pd(prefix, 8);
     const std::uint32_t len = pd.u32();
-    visit(read_at(offset));
+    const std::uint32_t crc = pd.u32();
+    const char* payload = reader.get(offset + 8, len);
+    CaseRecord r;
+    if (payload == nullptr || crc32(payload, len) != crc || !decode_payload(payload, len, r))
+      throw IoError(path.string() + ": corrupt journal record at byte " + std::to_string(offset));
+    visit(r, offset);
     offset += 8 + len;
   }
+}
+}  // namespace
+
+void Journal::for_each_record(const std::function<void(const CaseRecord&)>& visit) const {
+  walk(fd_, begin_, end_, path_, [&](const CaseRecord& r, std::uint64_t) { visit(r); });
+}
+
+void Journal::for_each_latest(const std::function<void(const CaseRecord&)>& visit) const {
+  walk(fd_, begin_, end_, path_, [&](const CaseRecord& r, std::uint64_t offset) {
+    const Entry* e = find(r.case_id);
+    if (e != nullptr && e->offset == offset) visit(r);
+  });
 }
 
 // ---------------------------------------------------------------- paths and lock

@@ -92,8 +92,10 @@ class Journal {
   void sync();  // fsync now
 
   CaseRecord read_at(std::uint64_t offset) const;
-  // Every record in file order (duplicates included), without keeping them.
+  // Every record in file order (duplicates included), without keeping them; sequential reads.
   void for_each_record(const std::function<void(const CaseRecord&)>& visit) const;
+  // Only the latest record of each id, in file order.
+  void for_each_latest(const std::function<void(const CaseRecord&)>& visit) const;
 
  private:
   Journal() = default;
