@@ -1,0 +1,146 @@
+// The guideway design procedure of seed Chapter 4 (Table 4.2) and Appendix E, physics.md
+// section 6: find the span section of a given family for which the vehicle just meets the
+// comfort specification at the design speed.
+//
+// For a trial crossing frequency ratio Vc the partially coupled model (constant_force.h, with
+// Omega = f*/f_v = v / (l_s Vc f_v); the harmonic frequencies f_i = i v / (k l_s) do not depend
+// on the section) gives the rms body accelerations Y_i (units omega_v^2 y*) of each harmonic
+// at the front and rear attachment points. The largest demand ratio
+//     q = max_i Y_i / a_perm(f_i)     [and Y_peak / peak_limit for a peak criterion]
+// fixes  y* = 1 / (q omega_v^2),  EI = 2 W l_s^3 / (pi^4 y*)  (this is seed eq. 4.4/4.5 in SI),
+// I = EI / E, the family's section (h, a) of that I, and  Vc_next = v / (l_s f*) with
+// f* = (pi / (2 l_s^2)) sqrt(E I / (rho a)). The design is the fixed point Vc = Vc_next, found
+// by a bracketing scan (starting with one fixed-point step) and Brent's method on
+// g(Vc) = Vc - Vc_next(Vc). Then y_m = Y_m y*, sigma = Mtm (2 W l_s / pi^2) c / I, concrete
+// per length = a.
+//
+// Camber band: the rms and peak accelerations are |linear function of camber|, hence convex in
+// the camber amplitude, so "comfort met for every camber in [camber_min, camber_max]" holds
+// exactly when it holds at both ends; the design uses the worse end per harmonic.
+// Lower speeds (seed Fig. 4.4): the final design is checked at each of check_speeds.
+//
+// All inputs and outputs are SI (m, s, N, Pa, kg/m^3, Hz). Pure: no I/O, no globals.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "guideway/beam_modes.h"
+#include "guideway/comfort.h"
+#include "guideway/constant_force.h"
+#include "guideway/params.h"
+#include "guideway/section.h"
+#include "guideway/study.h"
+#include "guideway/vehicle.h"
+
+namespace guideway {
+
+struct DesignProblem {
+  // Vehicle (seed Table 4.1 (1)).
+  double speed = 0;              // design operating speed v, m/s
+  double weight = 0;             // W, N
+  double pad_length = 0;         // l_p, m
+  double attachment_length = 0;  // l_a, m
+  double fv = 0;                 // secondary suspension natural frequency, Hz
+  VehicleParams vehicle;         // K, Mu, Iv, xi_v
+  // Span (seed Table 4.1 (2)).
+  double span_length = 0;  // l_s, m
+  int k = 1;               // spans per unit
+  int modes = 0;           // modes per unit (0 = k)
+  int harmonics = 0;       // Fourier terms (0 = 2k)
+  double E = 0;            // elastic modulus, Pa
+  double density = 0;      // mass density, kg/m^3
+  double xi_m = 0;         // modal damping ratio
+  SectionFamily section;
+  // Criteria.
+  ComfortSpec comfort;
+  double peak_limit = 0;  // m/s^2 on the time-domain peak body acceleration; 0 = none
+  double camber = 0;      // cosine camber amplitude in y* (histories use this value)
+  std::optional<double> camber_min, camber_max;  // tolerance band (both or neither)
+  std::vector<double> check_speeds;              // m/s, lower-speed check (seed Fig. 4.4)
+  // Root finding on Vc.
+  double vc_initial = 0.5;
+  double vc_min = 0.02;
+  double vc_max = 5.0;
+  double vc_tolerance = 1e-12;  // relative
+  int max_iterations = 80;      // evaluations of g(Vc), scan included
+  int steps_per_span = 256;     // solver resolution
+  // Throws std::invalid_argument naming the field and the rule it broke.
+  void validate() const;
+};
+
+// One evaluation of the procedure at a trial Vc (one pass of Table 4.2 steps 2-7).
+struct DesignStep {
+  double Vc = 0;
+  double demand = 0;                 // q above, s^2/m
+  int limiting_harmonic = 0;         // 1-based; 0 = the peak criterion limits
+  double limiting_frequency = 0;     // Hz (NaN when the peak criterion limits)
+  double limiting_accel = 0;         // Y of the limiting harmonic (omega_v^2 y*)
+  double EI_required = 0;            // N m^2
+  double I_required = 0;             // m^4
+  SectionProperties section;         // family section for I_required (clamped to its range)
+  bool too_deep = false;             // I_required > the family's deepest section
+  bool at_min_height = false;        // I_required < the family's shallowest section
+  double Vc_next = 0;                // v / (l_s f*) of `section`
+};
+
+struct DesignResult {
+  bool ok = false;
+  std::string error;  // why the design failed (too deep, no fixed point, ...)
+  bool converged = false;
+  int iterations = 0;  // evaluations of g(Vc) (each one partially coupled solve per camber end)
+  double Vc = 0;
+  double EI = 0, I = 0, area = 0, height = 0;  // N m^2, m^4, m^2, m
+  double mass_per_length = 0;                  // kg/m
+  double f1 = 0;                               // f*, Hz
+  double y_star = 0;                           // m
+  double Ym = 0, Mtm = 0;                      // nondimensional maxima of the passage
+  double ym = 0, deflection_ratio = 0;         // m, 1
+  double stress = 0;                           // Pa, extreme fibre
+  double concrete_per_length = 0;              // m^3 per m
+  double limiting_frequency = 0;               // Hz (NaN: peak criterion)
+  int limiting_harmonic = 0;                   // 1-based (0: peak criterion)
+  double comfort_ratio = 0;  // worst (accel / permissible) at the design speed, over the band
+  double force_variation = 0;  // estimated max |P/W - 1/2| / (1/2): validity of the model
+  double peak_accel = 0;       // m/s^2, worst time-domain peak body acceleration
+  bool at_min_height = false;  // the shallowest section already over-satisfies comfort
+  // Per harmonic at the design speed (worst camber end): Hz, m/s^2, m/s^2, m/s^2.
+  std::vector<double> harmonic_frequency, accel_rms_front, accel_rms_rear, permissible_rms;
+  // Camber band: comfort ratio at its ends (NaN without a band).
+  double camber_min_ratio = std::numeric_limits<double>::quiet_NaN();
+  double camber_max_ratio = std::numeric_limits<double>::quiet_NaN();
+  // Lower speeds: comfort ratio at each check speed, the worst and where.
+  std::vector<double> check_ratio;
+  double worst_check_ratio = std::numeric_limits<double>::quiet_NaN();
+  double worst_check_speed = std::numeric_limits<double>::quiet_NaN();
+  // Per harmonic at the worst check speed: Hz, m/s^2, m/s^2.
+  std::vector<double> check_harmonic_frequency, check_accel_rms_front, check_accel_rms_rear;
+  std::vector<DesignStep> steps;  // every evaluation, in order
+  PartialResult response;         // final solve at the design (camber = DesignProblem::camber)
+};
+
+// One pass of the procedure at a trial Vc (the report's "iteration"); `modes` must be the
+// unit's modes for problem.k / problem.modes.
+DesignStep design_step(const BeamModes& modes, const DesignProblem& problem, double Vc);
+
+// The whole design. Throws std::invalid_argument for an invalid problem; a design the family
+// cannot reach or without a fixed point in [vc_min, vc_max] is returned with ok = false and
+// the reason in `error`. `histories` keeps the final solve's time histories.
+DesignResult design_guideway(const DesignProblem& problem, bool histories = false);
+
+// From a completed design ParamSet (contract names, canonical SI values) to the problem.
+// Throws ParamError / std::invalid_argument naming the key.
+DesignProblem design_problem_from_params(const ParamSet& completed);
+
+// The design study's outputs: contract.md's list first, then the extras (worst_check_ratio,
+// camber band ratios, per-harmonic accelerations ...), with units and long names.
+const std::vector<OutputInfo>& design_outputs();
+
+// One design case for the sweep runner and `guideway case study=design`: never throws; a bad
+// parameter or an unreachable design is a failed result with its message. Outputs by the
+// names of design_outputs(), SI.
+CaseResult run_design_case(const ParamSet& completed, bool histories);
+
+}  // namespace guideway

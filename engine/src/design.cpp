@@ -1,0 +1,357 @@
+// The design procedure of seed Chapter 4 / Appendix E: see design.h for the method.
+#include "guideway/design.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace guideway {
+
+namespace {
+
+using std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+void require(bool ok, const std::string& field, const std::string& rule) {
+  if (!ok) throw std::invalid_argument(field + ": " + rule);
+}
+
+// Accelerations of one operating point, worst over the camber ends.
+struct Accelerations {
+  std::vector<double> freq;          // Hz
+  std::vector<double> front, rear;   // rms per harmonic, omega_v^2 y*
+  double peak = 0;                   // time-domain peak, omega_v^2 y*
+  PartialResult last;                // solve at the last camber evaluated
+};
+
+std::vector<double> camber_ends(const DesignProblem& p) {
+  if (!p.camber_min) return {p.camber};
+  if (*p.camber_min == *p.camber_max) return {*p.camber_min};
+  return {*p.camber_min, *p.camber_max};
+}
+
+PartialProblem partial_problem(const DesignProblem& p, double Vc, double Omega, double camber) {
+  PartialProblem pp;
+  pp.k = p.k;
+  pp.modes = p.modes;
+  pp.Vc = Vc;
+  pp.La = p.attachment_length / p.span_length;
+  pp.Lp = p.pad_length / p.span_length;
+  pp.xi_m = p.xi_m;
+  pp.camber = camber;
+  pp.harmonics = p.harmonics;
+  pp.steps_per_span = p.steps_per_span;
+  pp.vehicle = p.vehicle;
+  pp.Omega = Omega;
+  return pp;
+}
+
+Accelerations accelerations(const BeamModes& modes, const DesignProblem& p, double Vc,
+                            double Omega, const std::vector<double>& cambers) {
+  Accelerations acc;
+  for (double c : cambers) {
+    PartialResult r = solve_partial(modes, partial_problem(p, Vc, Omega, c));
+    if (acc.front.empty()) {
+      acc.front = r.rms_front;
+      acc.rear = r.rms_rear;
+      acc.freq.resize(r.freq_ratio.size());
+      for (std::size_t i = 0; i < r.freq_ratio.size(); ++i) acc.freq[i] = r.freq_ratio[i] * p.fv;
+    } else {
+      for (std::size_t i = 0; i < acc.front.size(); ++i) {
+        acc.front[i] = std::max(acc.front[i], r.rms_front[i]);
+        acc.rear[i] = std::max(acc.rear[i], r.rms_rear[i]);
+      }
+    }
+    acc.peak = std::max({acc.peak, r.peak_accel_front, r.peak_accel_rear});
+    acc.last = std::move(r);
+  }
+  return acc;
+}
+
+// Largest demand ratio q (s^2/m): nondimensional acceleration over its permissible level.
+struct Demand {
+  double q = 0;
+  int harmonic = 0;  // 0 = peak criterion
+  double frequency = kNaN;
+  double accel = 0;
+};
+
+Demand demand_of(const DesignProblem& p, const Accelerations& acc) {
+  Demand d;
+  for (std::size_t i = 0; i < acc.front.size(); ++i) {
+    const double allowed = p.comfort.permissible_rms(acc.freq[i]);
+    const double y = std::max(acc.front[i], acc.rear[i]);
+    const double q = y / allowed;
+    if (q > d.q) d = {q, static_cast<int>(i) + 1, acc.freq[i], y};
+  }
+  if (p.peak_limit > 0) {
+    const double q = acc.peak / p.peak_limit;
+    if (q > d.q) d = {q, 0, kNaN, acc.peak};
+  }
+  return d;
+}
+
+double omega_v(const DesignProblem& p) { return 2 * pi * p.fv; }
+
+double first_frequency(const DesignProblem& p, const SectionProperties& s) {
+  return pi / (2 * p.span_length * p.span_length) * std::sqrt(p.E * s.I / (p.density * s.area));
+}
+
+}  // namespace
+
+void DesignProblem::validate() const {
+  require(speed > 0 && std::isfinite(speed), "speed", "must be > 0 m/s");
+  require(weight > 0 && std::isfinite(weight), "weight", "must be > 0 N");
+  require(pad_length >= 0, "pad_length", "must be >= 0 m");
+  require(attachment_length >= 0, "attachment_length", "must be >= 0 m");
+  require(fv > 0 && std::isfinite(fv), "fv", "must be > 0 Hz");
+  vehicle.validate();
+  require(span_length > 0 && std::isfinite(span_length), "span_length", "must be > 0 m");
+  require(k >= 1, "k", "must be an integer >= 1");
+  require(modes >= 0, "modes", "must be >= 0 (0 = k)");
+  require(harmonics >= 0, "harmonics", "must be >= 0 (0 = 2k)");
+  require(E > 0 && std::isfinite(E), "E", "must be > 0 Pa");
+  require(density > 0 && std::isfinite(density), "density", "must be > 0 kg/m^3");
+  require(xi_m >= 0, "xi_m", "must be >= 0");
+  comfort.validate();
+  require(peak_limit >= 0, "peak_limit", "must be >= 0 m/s^2 (0 = no peak criterion)");
+  require(comfort.kind != ComfortKind::None || peak_limit > 0, "comfort",
+          "\"none\" needs a peak_limit: the design needs at least one criterion");
+  require(camber_min.has_value() == camber_max.has_value(), "camber_min",
+          "camber_min and camber_max must be given together");
+  if (camber_min) require(*camber_min <= *camber_max, "camber_min", "must be <= camber_max");
+  for (double v : check_speeds) require(v > 0 && std::isfinite(v), "check_speeds", "must be > 0 m/s");
+  require(vc_min > 0 && vc_min < vc_max, "vc_min", "must satisfy 0 < vc_min < vc_max");
+  require(vc_initial > 0, "vc_initial", "must be > 0");
+  require(vc_tolerance > 0 && vc_tolerance < 0.1, "vc_tolerance", "must be in (0, 0.1)");
+  require(max_iterations >= 3, "max_iterations", "must be >= 3");
+  require(steps_per_span >= 8, "steps_per_span", "must be >= 8");
+}
+
+DesignStep design_step(const BeamModes& modes, const DesignProblem& p, double Vc) {
+  DesignStep st;
+  st.Vc = Vc;
+  // f* = v / (l_s Vc) for this trial, so Omega = f* / f_v.
+  const double f_star = p.speed / (p.span_length * Vc);
+  const Accelerations acc = accelerations(modes, p, Vc, f_star / p.fv, camber_ends(p));
+  const Demand d = demand_of(p, acc);
+  if (!(d.q > 0) || !std::isfinite(d.q))
+    throw std::runtime_error("design: the vehicle feels no acceleration at Vc = " + num(Vc) +
+                             "; the comfort criterion cannot set the section");
+  st.demand = d.q;
+  st.limiting_harmonic = d.harmonic;
+  st.limiting_frequency = d.frequency;
+  st.limiting_accel = d.accel;
+  // y* = 1 / (q omega_v^2), EI = 2 W l_s^3 / (pi^4 y*)   (seed eqs. 4.4, 4.5 in SI).
+  const double wv = omega_v(p);
+  st.EI_required = 2 * p.weight * std::pow(p.span_length, 3) * d.q * wv * wv / std::pow(pi, 4);
+  st.I_required = st.EI_required / p.E;
+  if (st.I_required > p.section.max_I()) {
+    st.too_deep = true;
+    st.section = p.section.at(p.section.max_height());
+  } else if (st.I_required < p.section.min_I()) {
+    st.at_min_height = true;
+    st.section = p.section.at(p.section.min_height());
+  } else {
+    st.section = p.section.with_I(st.I_required);
+  }
+  st.Vc_next = p.speed / (p.span_length * first_frequency(p, st.section));
+  return st;
+}
+
+DesignResult design_guideway(const DesignProblem& p, bool histories) {
+  p.validate();
+  const BeamModes modes(p.k, p.modes > 0 ? p.modes : p.k);
+  DesignResult res;
+
+  auto g = [&](double Vc) {
+    res.steps.push_back(design_step(modes, p, Vc));
+    return Vc - res.steps.back().Vc_next;
+  };
+  auto budget_left = [&] { return static_cast<int>(res.steps.size()) < p.max_iterations; };
+
+  // 1. Bracket a sign change of g. The first move is the report's fixed-point step
+  //    (Vc <- Vc_next), then geometric steps (x1.6) in the same direction up to the bounds.
+  double a = std::clamp(p.vc_initial, p.vc_min, p.vc_max);
+  double fa = g(a);
+  double b = a, fb = fa;
+  bool bracketed = fa == 0;
+  if (!bracketed) {
+    const bool up = fa < 0;  // Vc < Vc_next: the fixed point lies above
+    double x = std::clamp(res.steps.back().Vc_next, p.vc_min, p.vc_max);
+    if ((up && x <= a) || (!up && x >= a)) x = up ? std::min(a * 1.6, p.vc_max) : std::max(a / 1.6, p.vc_min);
+    while (budget_left()) {
+      b = x;
+      fb = g(b);
+      if (fb == 0 || (fa < 0) != (fb < 0)) {
+        bracketed = true;
+        break;
+      }
+      a = b, fa = fb;
+      if (x == (up ? p.vc_max : p.vc_min)) break;
+      x = up ? std::min(x * 1.6, p.vc_max) : std::max(x / 1.6, p.vc_min);
+    }
+  }
+  res.iterations = static_cast<int>(res.steps.size());
+  if (!bracketed) {
+    res.ok = false;
+    res.error = "no fixed point of the crossing frequency ratio Vc in [" + num(p.vc_min) + ", " +
+                num(p.vc_max) + "]: Vc - Vc_next keeps the sign of " + num(fa) + " (last Vc " +
+                num(a) + ", " + std::to_string(res.iterations) + " evaluations)";
+    return res;
+  }
+
+  // 2. Brent's method (Brent 1973, "zeroin") on [a, b].
+  double root = fb == 0 ? b : (fa == 0 ? a : b);
+  bool converged = fa == 0 || fb == 0;
+  if (!converged) {
+    double c = a, fc = fa, d = b - a, e = d;
+    while (true) {
+      if ((fb > 0) == (fc > 0)) {
+        c = a, fc = fa;
+        d = e = b - a;
+      }
+      if (std::abs(fc) < std::abs(fb)) {
+        a = b, b = c, c = a;
+        fa = fb, fb = fc, fc = fa;
+      }
+      const double tol = 2 * std::numeric_limits<double>::epsilon() * std::abs(b) +
+                         0.5 * p.vc_tolerance * std::abs(b);
+      const double m = 0.5 * (c - b);
+      if (std::abs(m) <= tol || fb == 0) {
+        converged = true;
+        break;
+      }
+      if (!budget_left()) break;
+      if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
+        double pn, q;
+        const double s = fb / fa;
+        if (a == c) {
+          pn = 2 * m * s;
+          q = 1 - s;
+        } else {
+          const double qa = fa / fc, r = fb / fc;
+          pn = s * (2 * m * qa * (qa - r) - (b - a) * (r - 1));
+          q = (qa - 1) * (r - 1) * (s - 1);
+        }
+        if (pn > 0) q = -q;
+        else pn = -pn;
+        if (2 * pn < std::min(3 * m * q - std::abs(tol * q), std::abs(e * q))) {
+          e = d;
+          d = pn / q;
+        } else {
+          d = m;
+          e = m;
+        }
+      } else {
+        d = m;
+        e = m;
+      }
+      a = b, fa = fb;
+      b += std::abs(d) > tol ? d : (m > 0 ? tol : -tol);
+      fb = g(b);
+    }
+    root = b;
+  }
+  res.iterations = static_cast<int>(res.steps.size());
+  res.converged = converged;
+
+  // 3. The design at the root (re-evaluated so every output belongs to the same Vc).
+  const DesignStep st = design_step(modes, p, root);
+  if (st.too_deep) {
+    res.ok = false;
+    res.error = "section too deep: the design needs I = " + num(st.I_required) +
+                " m^4 but the " + p.section.name() + " family ends at h = " +
+                num(p.section.max_height()) + " m (I = " + num(p.section.max_I()) + " m^4)";
+    return res;
+  }
+  if (!converged) {
+    res.ok = false;
+    res.error = "Vc iteration did not converge in " + std::to_string(p.max_iterations) +
+                " evaluations (last Vc " + num(root) + ")";
+    return res;
+  }
+  res.Vc = st.Vc_next;  // = root to the tolerance; consistent with the section's f*
+  res.height = st.section.height;
+  res.I = st.section.I;
+  res.area = st.section.area;
+  res.EI = p.E * res.I;
+  res.mass_per_length = p.density * res.area;
+  res.f1 = first_frequency(p, st.section);
+  res.at_min_height = st.at_min_height;
+  res.limiting_harmonic = st.limiting_harmonic;
+  res.limiting_frequency = st.limiting_frequency;
+  const double wv = omega_v(p);
+  res.y_star = 2 * p.weight * std::pow(p.span_length, 3) / (std::pow(pi, 4) * res.EI);
+  const double accel_unit = wv * wv * res.y_star;  // m/s^2 per omega_v^2 y*
+
+  // Final accelerations on the designed section, at its own Vc.
+  const double Omega = res.f1 / p.fv;
+  const std::vector<double> ends = camber_ends(p);
+  const Accelerations acc = accelerations(modes, p, res.Vc, Omega, ends);
+  const Demand dm = demand_of(p, acc);
+  res.comfort_ratio = dm.q * accel_unit;
+  res.peak_accel = acc.peak * accel_unit;
+  const std::size_t n = acc.front.size();
+  res.harmonic_frequency = acc.freq;
+  res.accel_rms_front.resize(n);
+  res.accel_rms_rear.resize(n);
+  res.permissible_rms.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    res.accel_rms_front[i] = acc.front[i] * accel_unit;
+    res.accel_rms_rear[i] = acc.rear[i] * accel_unit;
+    res.permissible_rms[i] = p.comfort.permissible_rms(acc.freq[i]);
+  }
+  if (p.camber_min) {
+    res.camber_min_ratio =
+        demand_of(p, accelerations(modes, p, res.Vc, Omega, {*p.camber_min})).q * accel_unit;
+    res.camber_max_ratio =
+        demand_of(p, accelerations(modes, p, res.Vc, Omega, {*p.camber_max})).q * accel_unit;
+  }
+
+  // Guideway outputs and histories from one solve at the nominal camber, with the mass ratio.
+  PartialProblem pp = partial_problem(p, res.Vc, Omega, p.camber);
+  pp.M = p.weight / kStandardGravity / (res.mass_per_length * p.span_length);
+  pp.histories = histories;
+  res.response = solve_partial(modes, pp);
+  res.Ym = res.response.Ym;
+  res.Mtm = res.response.Mtm;
+  res.force_variation = res.response.force_variation;
+  res.ym = res.Ym * res.y_star;
+  res.deflection_ratio = res.ym / p.span_length;
+  // sigma = Mtm (2 W l_s / pi^2) c / I   (physics.md section 2, seed eq. A.78).
+  res.stress = res.Mtm * (2 * p.weight * p.span_length / (pi * pi)) * st.section.c / res.I;
+  res.concrete_per_length = res.area;
+
+  // Lower speeds on the finished guideway (seed Fig. 4.4): f* is fixed, Vc scales with v.
+  for (double v : p.check_speeds) {
+    const double Vc = v / (p.span_length * res.f1);
+    const Accelerations ca = accelerations(modes, p, Vc, Omega, ends);
+    const double ratio = demand_of(p, ca).q * accel_unit;
+    res.check_ratio.push_back(ratio);
+    if (!(ratio <= res.worst_check_ratio)) {  // also replaces the initial NaN
+      res.worst_check_ratio = ratio;
+      res.worst_check_speed = v;
+      res.check_harmonic_frequency = ca.freq;
+      res.check_accel_rms_front.resize(ca.front.size());
+      res.check_accel_rms_rear.resize(ca.front.size());
+      for (std::size_t i = 0; i < ca.front.size(); ++i) {
+        res.check_accel_rms_front[i] = ca.front[i] * accel_unit;
+        res.check_accel_rms_rear[i] = ca.rear[i] * accel_unit;
+      }
+    }
+  }
+  res.ok = true;
+  return res;
+}
+
+}  // namespace guideway
