@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,195 @@ TEST(Design, Tables52to54) {
   EXPECT_LE(median[0], 0.03);      // EI
   EXPECT_GE(within10[0], 0.90);    // EI
   EXPECT_GE(within10[2], 0.95);    // height
+}
+
+// Seed Fig. 4.4 and the text after it: on the Table 4.4 guideway, at 135, 120, 105 and 90 mph
+// the accelerations stay below the specification (worst ratio < 1), and the design speed
+// itself checks to the design's comfort ratio (1).
+TEST(Design, LowerSpeedCheck) {
+  DesignProblem p = testing::table_4_3_problem();
+  p.check_speeds = {135 * testing::kMph, 120 * testing::kMph, 105 * testing::kMph, 90 * testing::kMph};
+  const DesignResult d = design_guideway(p);
+  ASSERT_TRUE(d.ok) << d.error;
+  ASSERT_EQ(d.check_ratio.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i)
+    std::printf("check %.0f mph: comfort ratio %.3f\n", p.check_speeds[i] / testing::kMph, d.check_ratio[i]);
+  EXPECT_LT(d.worst_check_ratio, 1.0);
+  EXPECT_GE(d.worst_check_speed, 90 * testing::kMph);
+  EXPECT_EQ(d.check_accel_rms_front.size(), 6u);
+  p.check_speeds = {p.speed};
+  const DesignResult same = design_guideway(p);
+  EXPECT_NEAR(same.worst_check_ratio, same.comfort_ratio, 1e-9);
+}
+
+// Camber band (seed Table 5.8): rms accelerations are |linear in camber|, hence convex, so a
+// design meeting comfort at both ends of [camber_min, camber_max] meets it inside. Checked on
+// the designed section at 9 cambers across the band; a band of one value is that camber.
+TEST(Design, CamberBandHoldsInside) {
+  DesignProblem p = testing::table_4_3_problem();
+  p.k = 1;
+  p.camber_min = 0.3;
+  p.camber_max = 0.9;
+  p.camber = 0.6;
+  const DesignResult d = design_guideway(p);
+  ASSERT_TRUE(d.ok) << d.error;
+  EXPECT_NEAR(std::max(d.camber_min_ratio, d.camber_max_ratio), 1.0, 1e-9);
+  EXPECT_NEAR(d.comfort_ratio, 1.0, 1e-9);
+  const BeamModes modes(1, 1);
+  const double accel_unit = std::pow(2 * std::numbers::pi * p.fv, 2) * d.y_star;
+  for (int j = 0; j <= 8; ++j) {
+    PartialProblem pp;
+    pp.k = 1;
+    pp.Vc = d.Vc;
+    pp.La = p.attachment_length / p.span_length;
+    pp.Lp = p.pad_length / p.span_length;
+    pp.camber = 0.3 + 0.6 * j / 8.0;
+    pp.vehicle = p.vehicle;
+    pp.Omega = d.f1 / p.fv;
+    const PartialResult r = solve_partial(modes, pp);
+    for (std::size_t i = 0; i < r.rms_front.size(); ++i) {
+      const double allowed = p.comfort.permissible_rms(r.freq_ratio[i] * p.fv);
+      EXPECT_LE(std::max(r.rms_front[i], r.rms_rear[i]) * accel_unit / allowed, 1.0 + 1e-9);
+    }
+  }
+  DesignProblem point = p;
+  point.camber_min = point.camber_max = 0.6;
+  DesignProblem nominal = p;
+  nominal.camber_min.reset();
+  nominal.camber_max.reset();
+  EXPECT_NEAR(design_guideway(point).EI / design_guideway(nominal).EI, 1.0, 1e-9);
+  // The band costs material relative to its nominal camber alone.
+  EXPECT_GE(d.area, design_guideway(nominal).area * (1 - 1e-9));
+}
+
+// Seed section 5.2: for 80,000 lb, 2 Hz, 100 ft single span at 150 mph, doubling the
+// permissible acceleration (0.045 -> 0.09 g) reduces span material by 15 %. comfort_scale 2.
+TEST(Design, ComfortScaleReducesMaterialAsInTheReport) {
+  DesignProblem p = testing::table_4_3_problem();
+  p.k = 1;
+  const DesignResult base = design_guideway(p);
+  p.comfort.scale = 2.0;
+  const DesignResult relaxed = design_guideway(p);
+  ASSERT_TRUE(base.ok && relaxed.ok);
+  const double reduction = 1 - relaxed.area / base.area;
+  std::printf("material reduction for comfort_scale 2: %.1f %% (report 15 %%)\n", 100 * reduction);
+  EXPECT_NEAR(reduction, 0.15, 0.04);
+}
+
+// A peak criterion alone (comfort none, peak_limit): the design's time-domain peak body
+// acceleration equals the limit, limited by the peak (harmonic 0).
+TEST(Design, PeakCriterion) {
+  DesignProblem p = testing::table_4_3_problem();
+  p.comfort = comfort_from_text("none");
+  p.peak_limit = 0.5;  // m/s^2
+  const DesignResult d = design_guideway(p);
+  ASSERT_TRUE(d.ok) << d.error;
+  EXPECT_EQ(d.limiting_harmonic, 0);
+  EXPECT_TRUE(std::isnan(d.limiting_frequency));
+  EXPECT_NEAR(d.peak_accel / 0.5, 1.0, 1e-9);
+  // A generous peak limit leaves the rms design unchanged.
+  DesignProblem both = testing::table_4_3_problem();
+  both.peak_limit = 50.0;
+  EXPECT_NEAR(design_guideway(both).EI / design_guideway(testing::table_4_3_problem()).EI, 1.0, 1e-12);
+  DesignProblem neither = p;
+  neither.peak_limit = 0;
+  EXPECT_THROW(design_guideway(neither), std::invalid_argument);
+}
+
+// Unreachable designs are failed results with the reason, not exceptions.
+TEST(Design, UnreachableDesignsFailWithAReason) {
+  DesignProblem deep = testing::table_4_3_problem();
+  deep.section = SectionFamily::twin_i_beam(1.0);  // at most 1 m deep; the design needs 1.9 m
+  const DesignResult d = design_guideway(deep);
+  EXPECT_FALSE(d.ok);
+  EXPECT_NE(d.error.find("section too deep"), std::string::npos) << d.error;
+  DesignProblem narrow = testing::table_4_3_problem();
+  narrow.vc_initial = 0.05;
+  narrow.vc_min = 0.04;
+  narrow.vc_max = 0.1;  // the fixed point (0.49) lies outside
+  const DesignResult n = design_guideway(narrow);
+  EXPECT_FALSE(n.ok);
+  EXPECT_NE(n.error.find("no fixed point of the crossing frequency ratio Vc in [0.04, 0.1]"),
+            std::string::npos)
+      << n.error;
+}
+
+// Root-finding is robust to the starting point and converges in a handful of solves.
+TEST(Design, StartingPointDoesNotMatter) {
+  const DesignResult ref = design_guideway(testing::table_4_3_problem());
+  for (double start : {0.1, 0.66, 2.0, 4.5}) {
+    DesignProblem p = testing::table_4_3_problem();
+    p.vc_initial = start;
+    const DesignResult d = design_guideway(p);
+    ASSERT_TRUE(d.ok) << start << ": " << d.error;
+    EXPECT_NEAR(d.Vc / ref.Vc, 1.0, 1e-9) << start;
+    EXPECT_LE(d.iterations, 20) << start;
+  }
+}
+
+// Units (contract: SI canonical): the same design entered through different conversion paths
+// (lbf via kg*g0 or via 4.4482216152605 N, psi via lbf/in^2 or 6894.757293168361 Pa, weight
+// density via g0 or 16.018463373960138 kg/m^3 per lb/ft^3) agrees to 1e-9 in every output.
+TEST(Design, UnitPathsGiveTheSameDesign) {
+  auto params = [](double lbf, double psi, double lb_ft3) {
+    ParamSet ps;
+    ps["speed"] = 150 * 0.44704;
+    ps["weight"] = 80000 * lbf;
+    ps["pad_length"] = 30 * 0.3048;
+    ps["attachment_length"] = 50 * 0.3048;
+    ps["fv"] = 2.0;
+    ps["xi_v"] = 0.25;
+    ps["K"] = 10.0;
+    ps["Mu"] = 0.0;
+    ps["Iv"] = 1.0;
+    ps["span_length"] = 100 * 0.3048;
+    ps["k"] = 3.0;
+    ps["E"] = 5e6 * psi;
+    ps["density"] = 150 * lb_ft3;
+    ps["xi_m"] = 0.0;
+    ps["section"] = std::string("twin_i_beam");
+    ps["comfort"] = std::string("dot-tlv-1975");
+    ps["check_speeds"] = std::string("[60.35, 53.6448]");
+    return ps;
+  };
+  const CaseResult a = run_design_case(params(kLbf, kPsi, testing::kLbPerFt3), false);
+  const CaseResult b = run_design_case(params(4.4482216152605, 6894.757293168361, 16.018463373960138), false);
+  ASSERT_EQ(a.status, CaseStatus::Done) << a.error;
+  ASSERT_EQ(b.status, CaseStatus::Done) << b.error;
+  for (const auto& [name, values] : a.outputs) {
+    if (name == "iterations") continue;
+    const auto& other = b.outputs.at(name);
+    ASSERT_EQ(values.size(), other.size()) << name;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (std::isnan(values[i])) {
+        EXPECT_TRUE(std::isnan(other[i])) << name;
+      } else {
+        EXPECT_NEAR(values[i], other[i], 1e-9 * std::max(1.0, std::abs(values[i]))) << name;
+      }
+    }
+  }
+  // Every contract output is present.
+  for (const char* name : {"EI", "I", "area", "height", "f1", "Vc", "ym", "deflection_ratio",
+                           "stress", "concrete_per_length", "limiting_frequency",
+                           "limiting_harmonic", "comfort_ratio", "iterations", "converged"})
+    EXPECT_EQ(a.outputs.count(name), 1u) << name;
+}
+
+// run_design_case never throws: bad parameters are failed cases naming the key.
+TEST(Design, RunDesignCaseReportsBadParameters) {
+  ParamSet ps;
+  ps["speed"] = 67.0;
+  const CaseResult r = run_design_case(ps, false);
+  EXPECT_EQ(r.status, CaseStatus::Failed);
+  EXPECT_NE(r.error.find("weight: required for a design study"), std::string::npos) << r.error;
+  ParamSet bad_section;
+  bad_section["section"] = std::string("triple_t");
+  for (const char* key : {"speed", "weight", "pad_length", "attachment_length", "fv",
+                          "span_length", "E", "density"})
+    bad_section[key] = 1.0;
+  const CaseResult s = run_design_case(bad_section, false);
+  EXPECT_EQ(s.status, CaseStatus::Failed);
+  EXPECT_NE(s.error.find("unknown family \"triple_t\""), std::string::npos) << s.error;
 }
 
 }  // namespace
