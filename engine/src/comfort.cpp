@@ -46,7 +46,8 @@ double table_level(const std::vector<std::pair<double, double>>& t, double f) {
 }  // namespace
 
 const std::vector<std::string>& comfort_names() {
-  static const std::vector<std::string> names = {"dot-tlv-1975", "iso-2631-1974-1h", "none"};
+  static const std::vector<std::string> names = {"dot-tlv-1975", "iso2631-1974-reduced-comfort",
+                                                 "none"};
   return names;
 }
 
@@ -68,7 +69,7 @@ double ComfortSpec::permissible_rms(double f) const {
 std::string ComfortSpec::name() const {
   switch (kind) {
     case ComfortKind::DotTlv1975: return "dot-tlv-1975";
-    case ComfortKind::Iso2631_1974_1h: return "iso-2631-1974-1h";
+    case ComfortKind::Iso2631_1974_1h: return "iso2631-1974-reduced-comfort";
     case ComfortKind::None: return "none";
     case ComfortKind::Table: return "table";
   }
@@ -100,7 +101,7 @@ ComfortSpec comfort_from_text(std::string_view text, double scale) {
   const std::string s(text);
   if (s == "dot-tlv-1975") {
     spec.kind = ComfortKind::DotTlv1975;
-  } else if (s == "iso-2631-1974-1h") {
+  } else if (s == "iso2631-1974-reduced-comfort" || s == "iso-2631-1974-1h") {
     spec.kind = ComfortKind::Iso2631_1974_1h;
   } else if (s == "none") {
     spec.kind = ComfortKind::None;
@@ -113,7 +114,7 @@ ComfortSpec comfort_from_text(std::string_view text, double scale) {
     }
     if (!node.IsMap()) {
       throw std::invalid_argument("comfort: unknown specification \"" + s +
-                                  "\"; expected dot-tlv-1975, iso-2631-1974-1h, none or "
+                                  "\"; expected dot-tlv-1975, iso2631-1974-reduced-comfort, none or "
                                   "{\"table\": [[Hz, m/s^2], ...]}");
     }
     if (!node["table"] || !node["table"].IsSequence() || node.size() != 1)

@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "guideway/design.h"
-#include "guideway/units.h"
 
 namespace guideway {
 
@@ -52,7 +51,7 @@ std::vector<double> speeds_from_text(const std::string& text) {
   YAML::Node node;
   try {
     node = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
+  } catch (const YAML::Exception&) {
     throw ParamError("check_speeds", "check_speeds: expected a list of speeds such as "
                                      "\"[135 mph, 120 mph]\", got \"" + text + "\"");
   }
@@ -65,11 +64,8 @@ std::vector<double> speeds_from_text(const std::string& text) {
     try {
       v = item.as<double>();
     } catch (const YAML::Exception&) {
-      try {
-        v = parse_quantity(item.as<std::string>(), Quantity::Speed);
-      } catch (const std::exception& e) {
-        throw ParamError("check_speeds", std::string("check_speeds: ") + e.what());
-      }
+      throw ParamError("check_speeds", "check_speeds: the canonical form is a list of numbers in "
+                                       "m/s, got \"" + text + "\"");
     }
     out.push_back(v);
   }

@@ -38,7 +38,9 @@ TEST(Comfort, DotTlv1975Reconstruction) {
 // = FDP / 3.15; below 4 Hz the level grows as 1/sqrt(f) (twice the 4-8 Hz level at 1 Hz),
 // above 8 Hz in proportion to f (ten times at 80 Hz).
 TEST(Comfort, Iso2631OneHourReducedComfort) {
-  const ComfortSpec c = comfort_from_text("iso-2631-1974-1h");
+  const ComfortSpec c = comfort_from_text("iso2631-1974-reduced-comfort");
+  EXPECT_EQ(c.name(), "iso2631-1974-reduced-comfort");
+  EXPECT_EQ(comfort_from_text("iso-2631-1974-1h").name(), c.name());  // alias
   const double flat = 1.18 / 3.15;
   for (double f : {4.0, 5.0, 6.3, 8.0}) EXPECT_NEAR(c.permissible_rms(f), flat, 1e-12);
   EXPECT_NEAR(c.permissible_rms(1.0), 2 * flat, 1e-12);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -313,6 +314,38 @@ TEST(Design, RunDesignCaseReportsBadParameters) {
   const CaseResult s = run_design_case(bad_section, false);
   EXPECT_EQ(s.status, CaseStatus::Failed);
   EXPECT_NE(s.error.find("unknown family \"triple_t\""), std::string::npos) << s.error;
+}
+
+// Contract (units converted once at the boundary, SI canonical): the Table 4.3 design typed in
+// US units and in SI units, through parse_parameter_value and complete_parameters, gives the
+// same outputs to 1e-9.
+TEST(Design, SameDesignInUsAndSiUnits) {
+  auto completed = [](const std::map<std::string, std::string>& typed) {
+    ParamSet ps;
+    for (const auto& [key, text] : typed) ps[key] = parse_parameter_value(key, text);
+    return complete_parameters("design", "partial", ps);
+  };
+  const ParamSet us = completed({{"weight", "80000 lb"}, {"speed", "150 mph"},
+                                 {"pad_length", "30 ft"}, {"attachment_length", "50 ft"},
+                                 {"fv", "2 Hz"}, {"span_length", "100 ft"}, {"k", "3"},
+                                 {"E", "5e6 psi"}, {"density", "150 lb/ft^3"},
+                                 {"check_speeds", "[135 mph, 90 mph]"}});
+  const ParamSet si = completed({{"weight", "355.85772922084 kN"}, {"speed", "67.056 m/s"},
+                                 {"pad_length", "9.144 m"}, {"attachment_length", "15.24 m"},
+                                 {"fv", "2 Hz"}, {"span_length", "30.48 m"}, {"k", "3"},
+                                 {"E", "34.473786465841805 GPa"},
+                                 {"density", "2402.7695060940205 kg/m^3"},
+                                 {"check_speeds", "[60.3504 m/s, 40.2336 m/s]"}});
+  const CaseResult a = run_design_case(us, false);
+  const CaseResult b = run_design_case(si, false);
+  ASSERT_EQ(a.status, CaseStatus::Done) << a.error;
+  ASSERT_EQ(b.status, CaseStatus::Done) << b.error;
+  for (const char* name : {"EI", "I", "area", "height", "f1", "Vc", "ym", "deflection_ratio",
+                           "stress", "concrete_per_length", "limiting_frequency", "comfort_ratio",
+                           "worst_check_ratio", "worst_check_speed"}) {
+    const double x = a.outputs.at(name).front(), y = b.outputs.at(name).front();
+    EXPECT_NEAR(x / y, 1.0, 1e-9) << name;
+  }
 }
 
 }  // namespace

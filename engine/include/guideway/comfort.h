@@ -8,7 +8,7 @@
 //                  as RECONSTRUCTED from its own numbers (the figure itself is not legible):
 //                  0.040 g for 3-12 Hz, 0.040 g sqrt(3/f) below 3 Hz, 0.040 g f/12 above 12 Hz.
 //                  This reproduces the first design iteration of Table 4.4 (EI = 9.66e12 lb in^2).
-//   iso-2631-1974-1h
+//   iso2631-1974-reduced-comfort (alias iso-2631-1974-1h)
 //                  ISO 2631 (1974), vertical a_z, "reduced comfort" boundary for 1 h exposure:
 //                  the fatigue-decreased-proficiency boundary (1.18 m/s^2 rms at 4-8 Hz for 1 h)
 //                  divided by 3.15 (-10 dB), i.e. 0.3746 m/s^2 flat for 4-8 Hz,
@@ -39,7 +39,7 @@ struct ComfortSpec {
 
   // Permissible rms acceleration (m/s^2) of a harmonic at f Hz (f > 0); +inf for None.
   double permissible_rms(double frequency_hz) const;
-  // Canonical name: "dot-tlv-1975", "iso-2631-1974-1h", "none" or "table".
+  // Canonical name: "dot-tlv-1975", "iso2631-1974-reduced-comfort", "none" or "table".
   std::string name() const;
   // Throws std::invalid_argument naming the rule: scale > 0; table non-empty, f > 0 strictly
   // increasing, levels > 0.
