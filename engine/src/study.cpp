@@ -11,6 +11,8 @@
 
 #include "guideway/constant_force.h"
 #include "guideway/coupled.h"
+#include "guideway/design.h"
+#include "guideway/section.h"
 #include "guideway/units.h"
 
 namespace guideway {
@@ -42,23 +44,6 @@ const std::vector<OutputInfo> kResponseOutputs = {
      Trailing::None, true},
 };
 
-const std::vector<OutputInfo> kDesignOutputs = {
-    {"EI", "N m^2", "flexural rigidity of the span", Trailing::None},
-    {"I", "m^4", "second moment of area of the span section", Trailing::None},
-    {"area", "m^2", "cross-section area of the span", Trailing::None},
-    {"height", "m", "overall section height", Trailing::None},
-    {"f1", "Hz", "first natural frequency of the span, f*", Trailing::None},
-    {"Vc", "1", "crossing frequency ratio v / (l_s f*) of the design", Trailing::None},
-    {"ym", "m", "maximum dynamic mid-span deflection", Trailing::None},
-    {"deflection_ratio", "1", "maximum mid-span deflection over span length", Trailing::None},
-    {"stress", "Pa", "maximum dynamic bending stress at the extreme fibre", Trailing::None},
-    {"concrete_per_length", "m^3/m", "span material volume per guideway length", Trailing::None},
-    {"limiting_frequency", "Hz", "frequency of the harmonic that limits comfort", Trailing::None},
-    {"limiting_harmonic", "1", "index of the limiting harmonic", Trailing::None},
-    {"comfort_ratio", "1", "largest rms acceleration over its permissible level", Trailing::None},
-    {"iterations", "1", "iterations of the crossing-frequency root finder", Trailing::None},
-    {"converged", "1", "1 when the design iteration converged", Trailing::None},
-};
 
 // The guideway span's stiffness and mass per length, when the case describes them.
 struct SpanProperties {
@@ -75,10 +60,17 @@ SpanProperties span_properties(const ParamSet& p) {
     s.EI = *ei;
     s.rho_a = get_number(p, "mass_per_length");
     s.known = true;
-  } else if (find_number(p, "height")) {
-    throw ParamError("height",
-                     "a guideway given by its height needs the section families of the design "
-                     "study, which this build does not have; give EI and mass_per_length");
+  } else if (auto h = find_number(p, "height")) {
+    // A guideway given by its section: the family gives I and the area at this height.
+    SectionProperties sec;
+    try {
+      sec = section_from_text(get_text(p, "section")).at(*h);
+    } catch (const std::exception& e) {
+      throw ParamError("height", e.what());
+    }
+    s.EI = get_number(p, "E") * sec.I;
+    s.rho_a = get_number(p, "density") * sec.area;
+    s.known = true;
   }
   return s;
 }
@@ -101,7 +93,8 @@ PartialProblem response_problem(const ParamSet& p) {
   auto need_span = [&](const char* key) {
     if (!length || !span.known)
       throw ParamError(key, std::string(key) +
-                                " needs the span: give span_length and EI + mass_per_length");
+                                " needs the span: give span_length and either EI + "
+                                "mass_per_length or height (with section, E, density)");
   };
   if (auto vc = find_number(p, "Vc")) {
     q.Vc = *vc;
@@ -262,7 +255,7 @@ CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
 }  // namespace
 
 const std::vector<OutputInfo>& outputs_for(std::string_view study) {
-  if (study == "design") return kDesignOutputs;
+  if (study == "design") return design_outputs();
   return kResponseOutputs;
 }
 
@@ -271,10 +264,10 @@ CaseResult run_case(const CaseSpec& spec) {
     const ParamSet p = complete_parameters(spec.study, spec.solver, spec.params);
     CaseResult r;
     if (spec.study == "response") r = run_response(spec, p);
-    else if (spec.study == "design")
-      throw std::runtime_error("design studies are not available in this build");
+    else if (spec.study == "design") r = run_design_case(p, spec.histories);
     else
       throw ParamError("study", "study must be response or design, got '" + spec.study + "'");
+    if (r.status == CaseStatus::Failed) return r;  // a design the family cannot reach, say
     r.status = CaseStatus::Done;
     for (const auto& [name, values] : r.outputs)
       for (double v : values)
