@@ -1,16 +1,223 @@
-// `guideway plan`: placeholder until its issue lands; says so and exits 2.
+// `guideway plan JOB.yaml [--json] [--all]`: a dry run. Reads the job like `run` would and shows
+// the dimensions (sizes, values in SI), the case count, how many cases are already done, and
+// each case's id and swept parameters (text: a table; --json: everything, with the completed
+// parameters of every case).
+#include <cstdio>
 #include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
 
 #include "commands.h"
 #include "guideway/errors.h"
+#include "guideway/job.h"
+#include "guideway/params.h"
 
 namespace guideway::cli {
 
+namespace {
+
+// TODO(lead): wire to the journal reader (journal.h, another branch): the number of this job's
+// cases already finished in its default output, so `plan` can say how many `run` would skip.
+// Returns 0 until then.
+std::size_t count_done(const Job& /*job*/) { return 0; }
+
+constexpr std::size_t kTableLimit = 50;
+
+std::string units_of(const std::string& key) {
+  const ParamInfo* info = find_parameter(key);
+  if (info == nullptr) return "";
+  const std::string_view u = si_unit(info->quantity);
+  return u == "1" ? std::string() : std::string(u);
+}
+
+std::string short_text(const ParamValue& v) {
+  if (const auto* d = std::get_if<double>(&v)) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", *d == 0.0 ? 0.0 : *d);
+    return buf;
+  }
+  return std::get<std::string>(v);
+}
+
+std::string json_string(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+// Numbers as JSON numbers; structured values are canonical JSON already; names are strings.
+std::string json_value(const ParamValue& v) {
+  if (std::holds_alternative<double>(v)) return canonical_text(v);
+  const std::string& s = std::get<std::string>(v);
+  if (!s.empty() && (s.front() == '{' || s.front() == '[')) return s;
+  return json_string(s);
+}
+
+std::string json_params(const ParamSet& params) {
+  std::string out = "{";
+  bool first = true;
+  for (const auto& [k, v] : params) {
+    if (!first) out += ", ";
+    first = false;
+    out += json_string(k) + ": " + json_value(v);
+  }
+  return out + "}";
+}
+
+void print_json(const Job& job, std::size_t done, std::ostream& out) {
+  out << "{\n  \"file\": " << json_string(job.path) << ",\n  \"name\": " << json_string(job.name)
+      << ",\n  \"study\": " << json_string(job.study) << ",\n  \"solver\": "
+      << json_string(job.solver) << ",\n  \"job_sha256\": " << json_string(job.sha256)
+      << ",\n  \"fixed\": " << json_params(job.fixed) << ",\n  \"outputs\": [";
+  for (std::size_t i = 0; i < job.outputs.size(); ++i)
+    out << (i ? ", " : "") << json_string(job.outputs[i]);
+  out << "],\n  \"histories\": " << (job.histories ? "true" : "false") << ",\n  \"dimensions\": [";
+  for (std::size_t d = 0; d < job.dims.size(); ++d) {
+    const SweepDim& dim = job.dims[d];
+    out << (d ? "," : "") << "\n    {\"name\": " << json_string(dim.name) << ", \"size\": " << dim.size()
+        << ", \"members\": [";
+    for (std::size_t m = 0; m < dim.members.size(); ++m) {
+      out << (m ? ", " : "") << "{\"name\": " << json_string(dim.members[m])
+          << ", \"units\": " << json_string(units_of(dim.members[m])) << ", \"values\": [";
+      for (std::size_t i = 0; i < dim.values[m].size(); ++i)
+        out << (i ? ", " : "") << json_value(dim.values[m][i]);
+      out << "]}";
+    }
+    out << "]}";
+  }
+  const std::size_t n = job.case_count();
+  out << "\n  ],\n  \"shape\": [";
+  const auto shape = job.shape();
+  for (std::size_t d = 0; d < shape.size(); ++d) out << (d ? ", " : "") << shape[d];
+  out << "],\n  \"case_count\": " << n << ",\n  \"done\": " << done << ",\n  \"cases\": [";
+  for (std::size_t i = 0; i < n; ++i) {
+    const CaseSpec spec = job.case_spec(i);
+    out << (i ? "," : "") << "\n    {\"index\": " << i << ", \"id\": " << json_string(case_id_of(spec))
+        << ", \"params\": " << json_params(complete_parameters(spec.study, spec.solver, spec.params))
+        << "}";
+  }
+  out << "\n  ]\n}\n";
+}
+
+void print_text(const Job& job, std::size_t done, bool all, std::ostream& out) {
+  const std::size_t n = job.case_count();
+  out << "job " << job.name << ": " << job.study << " study";
+  if (job.study == "response") out << ", " << job.solver << " solver";
+  out << "  (" << job.path << ", sha256 " << job.sha256.substr(0, 16) << ")\n";
+  if (!job.fixed.empty()) {
+    out << "fixed:\n";
+    for (const auto& [k, v] : job.fixed) {
+      const std::string u = units_of(k);
+      out << "  " << k << " = " << short_text(v) << (u.empty() ? "" : " " + u) << "\n";
+    }
+  }
+  out << "dimensions (" << job.dims.size() << "):\n";
+  for (const SweepDim& dim : job.dims) {
+    out << "  " << dim.name << " [" << dim.size() << "]";
+    for (std::size_t m = 0; m < dim.members.size(); ++m) {
+      const std::string u = units_of(dim.members[m]);
+      out << (dim.members.size() > 1 || m > 0 ? "\n    " + dim.members[m] : std::string()) << ": ";
+      const auto& vals = dim.values[m];
+      const std::size_t shown = std::min<std::size_t>(vals.size(), 12);
+      for (std::size_t i = 0; i < shown; ++i) out << (i ? ", " : "") << short_text(vals[i]);
+      if (shown < vals.size())
+        out << ", ... " << short_text(vals.back()) << " (" << vals.size() << " values)";
+      if (!u.empty()) out << "  [" << u << "]";
+    }
+    out << "\n";
+  }
+  out << "outputs: ";
+  if (job.outputs.empty()) out << "all of the " << job.study << " study";
+  for (std::size_t i = 0; i < job.outputs.size(); ++i) out << (i ? ", " : "") << job.outputs[i];
+  if (job.histories) out << (job.outputs.empty() ? "" : ", ") << "histories";
+  out << "\ncases: " << n << "\ndone: " << done << " of " << n << "\n\n";
+
+  // Table: index, id, one column per swept key.
+  std::vector<std::string> columns;
+  for (const SweepDim& dim : job.dims)
+    for (const auto& m : dim.members) columns.push_back(m);
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> header{"case", "id"};
+  for (const auto& c : columns) {
+    const std::string u = units_of(c);
+    header.push_back(u.empty() ? c : c + " [" + u + "]");
+  }
+  rows.push_back(header);
+  const std::size_t shown = all ? n : std::min(n, kTableLimit);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const CaseSpec spec = job.case_spec(i);
+    std::vector<std::string> row{std::to_string(i), case_id_of(spec)};
+    for (const auto& c : columns) row.push_back(short_text(spec.params.at(c)));
+    rows.push_back(std::move(row));
+  }
+  std::vector<std::size_t> width(header.size(), 0);
+  for (const auto& row : rows)
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      out << row[c];
+      if (c + 1 < row.size()) out << std::string(width[c] - row[c].size() + 2, ' ');
+    }
+    out << "\n";
+  }
+  if (shown < n)
+    out << "... " << (n - shown) << " more cases not listed (--all lists every case, --json gives "
+        << "everything)\n";
+}
+
+}  // namespace
+
 CLI::App* add_plan_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand("plan", "(not available in this build)");
-  action = [] {
-    std::cerr << "error: 'guideway plan' is not available in this build\n";
-    return kExitUsage;
+  auto* sub = app.add_subcommand(
+      "plan", "Dry run: dimensions, case count, each case's id and parameters, how many are done");
+  sub->footer(
+      "Reads and checks JOB.yaml exactly as `guideway run` would (see `guideway validate`), then\n"
+      "prints the fixed parameters, every sweep dimension with its size and values (SI units),\n"
+      "the number of cases, how many are already done, and a table of cases: the flat index (C\n"
+      "order, first dimension slowest, as in the cube), the case id (first 16 hex digits of the\n"
+      "SHA-256 of the completed canonical parameters: the same physical case has the same id\n"
+      "however the job spells it) and the swept values. The table stops after 50 cases unless\n"
+      "--all. --json prints one JSON object with everything, including the completed parameters\n"
+      "(defaults filled in) of every case.\n\n"
+      "Example:\n"
+      "  $ guideway plan sweeps/fig3-1.yaml\n"
+      "  job fig3-1: response study, partial solver  (sweeps/fig3-1.yaml, sha256 3f2a...)\n"
+      "  dimensions (2):\n"
+      "    k [2]: 1, 3\n"
+      "    Vc [50]: 0.05, 0.1, ... 2.5 (50 values)\n"
+      "  cases: 100\n"
+      "  ...\n"
+      "  $ guideway plan sweeps/fig3-1.yaml --json | python3 -m json.tool");
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  auto all = std::make_shared<bool>(false);
+  sub->add_option("JOB", *path, "job file (YAML)")->required();
+  sub->add_flag("--json", *json, "print everything as one JSON object");
+  sub->add_flag("--all", *all, "list every case in the text table (default: the first 50)");
+  action = [path, json, all] {
+    const Job job = load_job(*path);
+    const std::size_t done = count_done(job);
+    if (*json)
+      print_json(job, done, std::cout);
+    else
+      print_text(job, done, *all, std::cout);
+    return kExitOk;
   };
   return sub;
 }
