@@ -41,7 +41,7 @@ bool is_range(const YAML::Node& node);
 // Closest candidate by edit distance, or "" when none is close enough to suggest.
 std::string closest_match(std::string_view name, const std::vector<std::string>& candidates);
 
-// "%.17g" with -0 printed as 0.
+// Shortest round-trip text of a double (std::to_chars), -0 printed as 0.
 std::string format_number(double x);
 
 // A short description of a YAML node's kind for messages ("a list", "a mapping", "nothing").

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -371,9 +372,11 @@ bool is_structured(const ParamInfo& info) { return structured_key(info.name); }
 
 std::string format_number(double x) {
   if (x == 0.0) x = 0.0;
+  // Shortest text that reads back to the same double (std::to_chars): exact like %.17g, and
+  // "40.2336" rather than "40.233600000000003".
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
+  const auto result = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, result.ptr);
 }
 
 std::string node_kind(const YAML::Node& node) {

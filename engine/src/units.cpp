@@ -299,14 +299,14 @@ double to_si(double value, std::string_view unit, Quantity q) {
   return apply(value, def->factor);
 }
 
-double from_si(double si_value, std::string_view unit, Quantity q) {
+double from_si(double value_si, std::string_view unit, Quantity q) {
   const std::string_view u = trim(unit);
-  if (u.empty() || u == si_unit(q)) return si_value;
+  if (u.empty() || u == si_unit(q)) return value_si;
   if (q == Quantity::Dimensionless || q == Quantity::Integer || q == Quantity::Text)
     throw UnitError("expected " + example_of(q) + ", got the unit \"" + std::string(u) + "\"");
   const UnitDef* def = lookup(u, q);
   if (def == nullptr) throw UnitError("not a unit of " + std::string(quantity_name(q)) + ": " + why_not(u, q));
-  return si_value * def->factor.den / def->factor.num;
+  return value_si * def->factor.den / def->factor.num;
 }
 
 }  // namespace guideway

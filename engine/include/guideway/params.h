@@ -69,7 +69,8 @@ std::vector<ParamError> parameter_problems(std::string_view study, std::string_v
 // 120 mph]", "{table: [[2 Hz, 0.04 g]]}"). Throws ParamError naming the key.
 ParamValue parse_parameter_value(std::string_view key, const std::string& text);
 
-// Canonical text of a value, stable across runs and platforms (doubles with 17 digits, -0 as 0).
+// Canonical text of a value, stable across runs and platforms (doubles as the shortest text that reads back
+// to the same double, at most 17 digits; -0 as 0).
 // Structured values (check_speeds, comfort and section tables, section families) are stored as
 // canonical JSON text with SI numbers, e.g. check_speeds "[40.2336,44.704]", comfort
 // {"table":[[2,0.392266],...]} (Hz, m/s^2), section {"table":[[h,I,a],...]} (m, m^4, m^2) or

@@ -53,6 +53,6 @@ double parse_quantity(std::string_view text, Quantity q);
 double to_si(double value, std::string_view unit, Quantity q);
 
 // Converts an SI value to US customary units for the `table --units us` output.
-double from_si(double si_value, std::string_view unit, Quantity q);
+double from_si(double value_si, std::string_view unit, Quantity q);  // not "si_value": a <signal.h> macro
 
 }  // namespace guideway
