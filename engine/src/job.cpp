@@ -183,6 +183,10 @@ const ParamInfo* claim_key(Reader& r, Parsed& p, const YAML::Node& key_node,
                            const std::string& path) {
   const std::string key = key_node.IsScalar() ? key_node.Scalar() : std::string();
   if (r.duplicate_positions.count(key_node.Mark().pos) > 0) return nullptr;  // reported already
+  if (!key_node.IsScalar() || key.empty()) {
+    r.add(key_node.Mark(), path, "parameter names are plain words, got " + detail::node_kind(key_node));
+    return nullptr;
+  }
   try {
     const ParamInfo& info = detail::lookup_for_study(key, p.study_ok ? p.job.study : "");
     const auto it = p.origins.find(key);
