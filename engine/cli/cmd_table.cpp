@@ -1,16 +1,42 @@
-// `guideway table`: placeholder until its issue lands; says so and exits 2.
+// `guideway table CUBE.h5 [--values a,b] [--rows p] [--cols p,q] [--format md|csv] [--units us|si]`
 #include <iostream>
+#include <memory>
 
 #include "commands.h"
+#include "guideway/cube.h"
 #include "guideway/errors.h"
+#include "guideway/table.h"
 
 namespace guideway::cli {
 
 CLI::App* add_table_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand("table", "(not available in this build)");
-  action = [] {
-    std::cerr << "error: 'guideway table' is not available in this build\n";
-    return kExitUsage;
+  auto cube_path = std::make_shared<std::string>();
+  auto opts = std::make_shared<TableOptions>();
+  auto* sub = app.add_subcommand(
+      "table",
+      "Print design tables from a result cube, in the layout of the report's Tables 5.2-5.9.\n"
+      "Rows: one block per value of --rows (default k: single span, 2-span, ...), one line per\n"
+      "quantity; columns: every combination of --cols (default fv,span_length); every other\n"
+      "dimension (the vehicle, say) gives one table per value.\n\n"
+      "Examples:\n"
+      "  guideway table results/tables-5-2-to-5-4.h5\n"
+      "  guideway table results/tables-5-2-to-5-4.h5 --values EI,height --units si --format csv");
+  sub->add_option("cube", *cube_path, "result cube written by `guideway run`")->required();
+  sub->add_option("--values", opts->values,
+                  "outputs to show, comma separated (default EI,area,height,f1,deflection_ratio,"
+                  "stress,concrete_per_length)")
+      ->delimiter(',');
+  sub->add_option("--rows", opts->rows, "row parameter (a dimension or zip member; default k)");
+  sub->add_option("--cols", opts->cols, "column parameters, comma separated (default fv,span_length)")
+      ->delimiter(',');
+  sub->add_option("--format", opts->format, "md (Markdown, default) or csv")
+      ->check(CLI::IsMember({"md", "csv"}));
+  sub->add_option("--units", opts->units, "us (the report's units, default) or si")
+      ->check(CLI::IsMember({"us", "si"}));
+  action = [cube_path, opts] {
+    const Cube cube = read_cube(*cube_path);
+    std::cout << render_tables(cube, *opts);
+    return kExitOk;
   };
   return sub;
 }

@@ -1,0 +1,278 @@
+// Design tables from a result cube (table.h).
+#include "guideway/table.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "guideway/errors.h"
+#include "guideway/units.h"
+
+namespace guideway {
+namespace {
+
+constexpr double kCubicYard = 0.764554857984;  // m^3
+constexpr double kMile = 1609.344;             // m
+
+// How one quantity is labelled, converted and printed.
+struct Display {
+  std::string label_us, label_si;
+  double (*us)(double);
+  double (*si)(double);
+  enum Style { Sci, Fixed0, Fixed1, Fixed2, Fixed3, Reciprocal, General } style;
+};
+
+const std::map<std::string, Display>& displays() {
+  static const std::map<std::string, Display> d = {
+      {"EI", {"EI (lb in^2)", "EI (N m^2)", [](double v) { return from_si(v, "lb*in^2", Quantity::FlexuralRigidity); },
+              [](double v) { return v; }, Display::Sci}},
+      {"I", {"I (in^4)", "I (m^4)", [](double v) { return from_si(v, "in^4", Quantity::SecondMoment); },
+             [](double v) { return v; }, Display::Sci}},
+      {"area", {"a (in^2)", "a (m^2)", [](double v) { return from_si(v, "in^2", Quantity::Area); },
+                [](double v) { return v; }, Display::Fixed0}},
+      {"height", {"h (ft)", "h (m)", [](double v) { return from_si(v, "ft", Quantity::Length); },
+                  [](double v) { return v; }, Display::Fixed2}},
+      {"f1", {"f1 (hertz)", "f1 (Hz)", [](double v) { return v; }, [](double v) { return v; }, Display::Fixed1}},
+      {"Vc", {"Vc", "Vc", [](double v) { return v; }, [](double v) { return v; }, Display::Fixed3}},
+      {"ym", {"y_m (in)", "y_m (mm)", [](double v) { return from_si(v, "in", Quantity::Length); },
+              [](double v) { return v * 1000.0; }, Display::Fixed3}},
+      {"deflection_ratio", {"y_m/l_s", "y_m/l_s", [](double v) { return v; }, [](double v) { return v; },
+                            Display::Reciprocal}},
+      {"stress", {"stress (psi)", "stress (MPa)", [](double v) { return from_si(v, "psi", Quantity::Pressure); },
+                  [](double v) { return v / 1e6; }, Display::Fixed0}},
+      {"concrete_per_length", {"cubic yards per mile", "m^3 per km",
+                               [](double v) { return v * kMile / kCubicYard; },
+                               [](double v) { return v * 1000.0; }, Display::Fixed0}},
+      {"comfort_ratio", {"comfort ratio", "comfort ratio", [](double v) { return v; }, [](double v) { return v; },
+                         Display::Fixed3}},
+      {"limiting_frequency", {"limiting frequency (Hz)", "limiting frequency (Hz)", [](double v) { return v; },
+                              [](double v) { return v; }, Display::Fixed2}},
+  };
+  return d;
+}
+
+const std::vector<std::string> kDefaultValues = {"EI", "area", "height", "f1", "deflection_ratio",
+                                                 "stress", "concrete_per_length"};
+
+std::string format_number(double v, Display::Style style, bool csv) {
+  if (std::isnan(v)) return csv ? "" : "-";
+  char buf[64];
+  if (csv) {
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+  }
+  switch (style) {
+    case Display::Sci: std::snprintf(buf, sizeof buf, "%.3g", v); break;
+    case Display::Fixed0: std::snprintf(buf, sizeof buf, "%.0f", v); break;
+    case Display::Fixed1: std::snprintf(buf, sizeof buf, "%.1f", v); break;
+    case Display::Fixed2: std::snprintf(buf, sizeof buf, "%.2f", v); break;
+    case Display::Fixed3: std::snprintf(buf, sizeof buf, "%.3f", v); break;
+    case Display::Reciprocal:
+      if (v > 0) std::snprintf(buf, sizeof buf, "1/%.0f", 1.0 / v);
+      else std::snprintf(buf, sizeof buf, "%.3g", v);
+      break;
+    case Display::General: std::snprintf(buf, sizeof buf, "%.4g", v); break;
+  }
+  return buf;
+}
+
+// A coordinate value for titles and column heads, in the chosen units.
+std::string coordinate_text(const CubeCoordinate& c, std::size_t i, bool us) {
+  if (c.text) return c.texts.at(i);
+  const double v = c.numbers.at(i);
+  char buf[64];
+  struct Unit { const char* si; const char* us_name; Quantity q; };
+  static const std::map<std::string, Unit> units = {
+      {"m", {"m", "ft", Quantity::Length}},       {"m/s", {"m/s", "mph", Quantity::Speed}},
+      {"N", {"N", "lb", Quantity::Force}},        {"Hz", {"Hz", "Hz", Quantity::Frequency}},
+      {"Pa", {"Pa", "psi", Quantity::Pressure}},  {"kg/m^3", {"kg/m^3", "lb/ft^3", Quantity::Density}}};
+  const auto it = units.find(c.units);
+  if (it == units.end() || c.units == "1" || c.units.empty()) {
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+  }
+  const double shown = us ? from_si(v, it->second.us_name, it->second.q) : v;
+  std::snprintf(buf, sizeof buf, "%.6g %s", shown, us ? it->second.us_name : it->second.si);
+  return buf;
+}
+
+// Where a parameter name lives: the dimension index and the coordinate within it.
+struct Axis {
+  std::size_t dim = 0;
+  std::size_t coord = 0;
+};
+
+Axis find_axis(const Cube& cube, const std::string& name, const char* what) {
+  std::string known;
+  for (std::size_t d = 0; d < cube.dims.size(); ++d) {
+    for (std::size_t c = 0; c < cube.dims[d].coords.size(); ++c) {
+      if (cube.dims[d].coords[c].name == name || (cube.dims[d].name == name && c == 0)) return {d, c};
+      known += (known.empty() ? "" : ", ") + cube.dims[d].coords[c].name;
+    }
+  }
+  throw UsageError(std::string(what) + " '" + name + "' is not a dimension of the cube (it has: " +
+                   (known.empty() ? std::string("none") : known) + ")");
+}
+
+std::string row_label(const Cube& cube, const Axis& axis, std::size_t i, bool us) {
+  const CubeCoordinate& c = cube.dims[axis.dim].coords[axis.coord];
+  if (c.name == "k" && !c.text) {
+    const int k = static_cast<int>(std::lround(c.numbers.at(i)));
+    return k == 1 ? "single span" : std::to_string(k) + "-span";
+  }
+  return c.name + " " + coordinate_text(c, i, us);
+}
+
+}  // namespace
+
+std::string render_tables(const Cube& cube, const TableOptions& o) {
+  const bool csv = o.format == "csv";
+  const bool us = o.units == "us";
+  if (o.format != "md" && o.format != "csv")
+    throw UsageError("--format must be md or csv, got '" + o.format + "'");
+  if (o.units != "us" && o.units != "si") throw UsageError("--units must be us or si, got '" + o.units + "'");
+
+  // The quantities to show.
+  std::vector<const CubeVariable*> vars;
+  std::vector<std::string> names = o.values;
+  const bool defaults = names.empty();
+  if (defaults) names = kDefaultValues;
+  for (const std::string& n : names) {
+    const CubeVariable* found = nullptr;
+    for (const auto& v : cube.outputs)
+      if (v.name == n) found = &v;
+    if (found == nullptr) {
+      if (defaults) continue;
+      std::string have;
+      for (const auto& v : cube.outputs) have += (have.empty() ? "" : ", ") + v.name;
+      throw UsageError("value '" + n + "' is not an output of the cube (it has: " + have + ")");
+    }
+    if (found->trailing != TrailingDim::None)
+      throw UsageError("value '" + n + "' has a trailing " +
+                       (found->trailing == TrailingDim::Harmonic ? "harmonic" : "span") +
+                       " dimension; tables show scalar outputs");
+    vars.push_back(found);
+  }
+  if (vars.empty())
+    throw UsageError("none of the design quantities (" + std::string("EI, area, height, f1, ...") +
+                     ") is in the cube: name outputs with --values");
+
+  const Axis row = find_axis(cube, o.rows, "row parameter");
+  std::vector<Axis> cols;
+  for (const auto& c : o.cols) {
+    Axis a = find_axis(cube, c, "column parameter");
+    if (a.dim == row.dim) throw UsageError("'" + c + "' is on the same dimension as the rows");
+    for (const Axis& b : cols)
+      if (b.dim == a.dim) throw UsageError("'" + c + "' shares a dimension with another column");
+    cols.push_back(a);
+  }
+  // Remaining dimensions: one table per combination.
+  std::vector<std::size_t> rest;
+  for (std::size_t d = 0; d < cube.dims.size(); ++d) {
+    bool used = d == row.dim;
+    for (const Axis& a : cols) used = used || a.dim == d;
+    if (!used) rest.push_back(d);
+  }
+  const std::vector<std::size_t> shape = cube.shape();
+  std::vector<std::size_t> stride(shape.size(), 1);
+  for (std::size_t d = shape.size(); d-- > 1;) stride[d - 1] = stride[d] * shape[d];
+
+  std::size_t n_cols = 1, n_rest = 1;
+  for (const Axis& a : cols) n_cols *= shape[a.dim];
+  for (std::size_t d : rest) n_rest *= shape[d];
+
+  std::ostringstream out;
+  std::vector<std::string> footnotes;
+  std::map<std::size_t, std::size_t> footnote_of;  // failed cell -> footnote number
+  for (std::size_t t = 0; t < n_rest; ++t) {
+    std::vector<std::size_t> index(shape.size(), 0);
+    std::size_t rem = t;
+    std::string title;
+    for (std::size_t j = rest.size(); j-- > 0;) {
+      index[rest[j]] = rem % shape[rest[j]];
+      rem /= shape[rest[j]];
+    }
+    for (std::size_t d : rest) {
+      const CubeDim& dim = cube.dims[d];
+      for (const CubeCoordinate& c : dim.coords) {
+        if (!title.empty()) title += ", ";
+        title += c.name + " " + coordinate_text(c, index[d], us);
+      }
+    }
+    // Column heads.
+    std::vector<std::string> heads;
+    for (std::size_t c = 0; c < n_cols; ++c) {
+      std::size_t r = c;
+      std::string head;
+      for (std::size_t j = cols.size(); j-- > 0;) {
+        const std::size_t i = r % shape[cols[j].dim];
+        r /= shape[cols[j].dim];
+        const std::string part = coordinate_text(cube.dims[cols[j].dim].coords[cols[j].coord], i, us);
+        head = head.empty() ? part : part + (csv ? " " : ", ") + head;
+      }
+      heads.push_back(head);
+    }
+    if (csv) {
+      if (t == 0) {
+        out << "table," << o.rows << ",quantity";
+        for (const auto& h : heads) out << "," << h;
+        out << "\n";
+      }
+    } else {
+      out << (title.empty() ? std::string("Design table") : title) << "\n\n| " << o.rows << " | quantity |";
+      for (const auto& h : heads) out << " " << h << " |";
+      out << "\n|---|---|";
+      for (std::size_t c = 0; c < n_cols; ++c) out << "---:|";
+      out << "\n";
+    }
+    for (std::size_t r = 0; r < shape[row.dim]; ++r) {
+      index[row.dim] = r;
+      const std::string rl = row_label(cube, row, r, us);
+      for (const CubeVariable* v : vars) {
+        const auto disp = displays().find(v->name);
+        std::string label = v->name + (v->units.empty() || v->units == "1" ? "" : " (" + v->units + ")");
+        Display::Style style = Display::General;
+        double (*conv)(double) = nullptr;
+        if (disp != displays().end()) {
+          label = us ? disp->second.label_us : disp->second.label_si;
+          style = disp->second.style;
+          conv = us ? disp->second.us : disp->second.si;
+        }
+        if (csv) out << "\"" << title << "\"," << rl << "," << label;
+        else out << "| " << rl << " | " << label << " |";
+        for (std::size_t c = 0; c < n_cols; ++c) {
+          std::size_t rr = c;
+          for (std::size_t j = cols.size(); j-- > 0;) {
+            index[cols[j].dim] = rr % shape[cols[j].dim];
+            rr /= shape[cols[j].dim];
+          }
+          std::size_t cell = 0;
+          for (std::size_t d = 0; d < shape.size(); ++d) cell += index[d] * stride[d];
+          std::string text;
+          if (cube.status.at(cell) == 2) {
+            auto [it, added] = footnote_of.emplace(cell, footnotes.size() + 1);
+            if (added) footnotes.push_back(cube.case_id.at(cell) + ": " + cube.error.at(cell));
+            text = csv ? "failed" : "failed[" + std::to_string(it->second) + "]";
+          } else if (cube.status.at(cell) == 0) {
+            text = "pending";
+          } else {
+            const double x = v->data.at(cell);
+            text = format_number(conv ? conv(x) : x, style, csv);
+          }
+          out << (csv ? "," : " ") << text << (csv ? "" : " |");
+        }
+        out << "\n";
+      }
+    }
+    if (!csv) out << "\n";
+  }
+  if (!csv && !footnotes.empty()) {
+    out << "Failed designs:\n";
+    for (std::size_t i = 0; i < footnotes.size(); ++i) out << "[" << i + 1 << "] " << footnotes[i] << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace guideway
