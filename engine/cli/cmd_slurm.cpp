@@ -21,14 +21,11 @@
 #include <vector>
 
 #include "commands.h"
+#include "guideway/cube.h"
 #include "guideway/errors.h"
 #include "guideway/job.h"
-
-#if __has_include("guideway/journal.h") && __has_include("guideway/sweep.h")
 #include "guideway/journal.h"
 #include "guideway/sweep.h"
-#define GUIDEWAY_HAVE_SHARD_STATUS 1
-#endif
 
 // After the guideway headers: <signal.h> (via <sys/wait.h>) defines a macro `si_value`.
 #include <sys/wait.h>
@@ -89,20 +86,32 @@ std::string part_prefix(const fs::path& output) {
   return (output.parent_path() / (output.stem().string() + ".part-")).string();
 }
 
-// True when the part of shard I/N already holds every case the shard owns.
-bool shard_complete([[maybe_unused]] const Job& job, [[maybe_unused]] std::size_t index,
-                    [[maybe_unused]] std::size_t count, [[maybe_unused]] const fs::path& part) {
-#ifdef GUIDEWAY_HAVE_SHARD_STATUS
-  std::error_code ec;
-  if (!fs::exists(part, ec) && !fs::exists(journal_path_for(part), ec)) return false;
+// True when the part of shard I/N already holds a finished (done or failed) case for every cell the
+// shard owns: from its journal when present (what `run` resumes from), else from its cube. A part
+// of another job (different job_sha256) or of another sharding is not complete.
+bool shard_complete(const Job& job, std::size_t index, std::size_t count, const fs::path& part) {
   Shard shard;
   shard.index = index;
   shard.count = count;
-  const std::size_t owned = make_plan(job, shard).owned_cells();
-  return count_finished(job, part) >= owned;
-#else
-  return false;  // no reader of part files in this build: submit every shard
-#endif
+  std::error_code ec;
+  const fs::path jp = journal_path_for(part);
+  if (fs::exists(jp, ec)) {
+    const auto journal = Journal::open_read(jp);
+    if (journal->header().job_sha256 != job.sha256) return false;
+    const Plan plan = make_plan(job, shard);
+    for (std::size_t i = 0; i < plan.ids.size(); ++i)
+      if (shard.owns(i) && journal->find(plan.ids[i]) == nullptr) return false;
+    return true;
+  }
+  if (!fs::exists(part, ec)) return false;
+  const Cube cube = read_cube(part);
+  const auto sha = cube.attrs.find("job_sha256");
+  const auto part_shard = cube.attrs.find("shard");
+  if (sha == cube.attrs.end() || sha->second != job.sha256) return false;
+  const std::string expected = std::to_string(index) + "/" + std::to_string(count);
+  if (count > 1 && (part_shard == cube.attrs.end() || part_shard->second != expected)) return false;
+  if (cube.cells() != job.case_count()) return false;
+  return count_cells(cube).pending == 0;
 }
 
 fs::path this_executable() {
@@ -357,7 +366,8 @@ CLI::App* add_slurm_command(CLI::App& app, Action& action) {
   sub->add_option("--guideway", args->guideway,
                   "guideway binary the tasks run (default this one), e.g. on a shared filesystem");
   sub->add_option("--sbatch-option", args->sbatch_options,
-                  "extra #SBATCH line for both jobs, e.g. --sbatch-option=--mem=4G (repeatable)");
+                  "extra #SBATCH line for both jobs, e.g. --sbatch-option=--mem=4G (repeatable)")
+      ->allow_extra_args(false);
   sub->add_option("--max-running", args->max_running,
                   "at most this many array tasks at once (--array=...%M)");
   sub->add_flag("--submit", args->submit, "run the script now (needs sbatch on PATH)");

@@ -222,6 +222,7 @@ check_merged() {  # label
 
 if "$GUIDEWAY" slurm "$JOB" --tasks "$TASKS" --cpus-per-task 1 --partition debug --time 10 \
      --script "$TMP/work/submit.sh"; then
+  rm -f "$OUT"
   if submit "$TMP/work/submit.sh"; then
     check_merged "guideway slurm --tasks $TASKS"
   else
@@ -236,7 +237,7 @@ fi
   --script "$TMP/work/again.sh" 2>/dev/null
 if grep -q -- '--array=' "$TMP/work/again.sh"; then
   fail "regenerated script with every part complete still submits an array: $(grep -o -- '--array=[^ ]*' "$TMP/work/again.sh")"
-elif submit "$TMP/work/again.sh"; then
+elif rm -f "$OUT" && submit "$TMP/work/again.sh"; then
   check_merged "regenerated, all parts complete (merge only)"
 else
   fail "submitting $TMP/work/again.sh"
@@ -249,7 +250,7 @@ rm -f "$TMP/work/results/slurm-smoke.part-$LOST-of-$TASKS.h5"*
 spec=$(grep -o -- '--array=[^ ]*' "$TMP/work/rerun.sh")
 if [ "$spec" != "--array=$LOST" ]; then
   fail "after deleting part $LOST the regenerated script has '${spec:-no array}', expected --array=$LOST"
-elif submit "$TMP/work/rerun.sh"; then
+elif rm -f "$OUT" && submit "$TMP/work/rerun.sh"; then
   check_merged "regenerated after losing part $LOST ($spec)"
 else
   fail "submitting $TMP/work/rerun.sh"
