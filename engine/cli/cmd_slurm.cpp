@@ -171,10 +171,15 @@ std::string make_script(const ScriptInputs& in) {
   const std::string n = std::to_string(in.tasks);
   const std::string gw = shell_quote(in.guideway.string());
   std::ostringstream s;
-  s << "#!/bin/bash\n"
-    << "# Submits guideway job '" << in.name << "' to Slurm: a job array of " << in.tasks
-    << " shards (guideway run --shard I/" << n << "),\n"
-    << "# then a merge job that starts when every array task has succeeded (afterok).\n"
+  s << "#!/bin/bash\n";
+  if (in.pending.empty())
+    s << "# Submits the merge of guideway job '" << in.name << "' (" << in.tasks
+      << " shard parts) to Slurm.\n";
+  else
+    s << "# Submits guideway job '" << in.name << "' to Slurm: a job array of " << in.tasks
+      << " shards (guideway run --shard I/" << n << "),\n"
+      << "# then a merge job that starts when every array task has succeeded (afterok).\n";
+  s
     << "# Generated " << utc_now() << " by: " << in.command_line << "\n"
     << "#   job:      " << in.job.string() << "\n"
     << "#   parts:    " << part_prefix(in.output) << "I-of-" << n << in.output.extension().string()
