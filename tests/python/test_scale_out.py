@@ -9,6 +9,7 @@ Run: /usr/bin/python3 -m pytest tests/python/test_scale_out.py
 """
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -152,3 +153,19 @@ def test_merge_of_an_incomplete_set_names_the_missing_cases(tmp_path):
     assert re.search(r"missing: case \S+ is in no part", p.stderr), p.stderr
     done, failed, pending = status_counts(tmp_path / "merged.h5")
     assert (done, failed, pending) == (64, 0, 32)
+
+
+@pytest.mark.skipif(shutil.which("parallel") is None, reason="GNU parallel not installed")
+def test_gnu_parallel_recipe_of_docs_scale_out(tmp_path):
+    """docs/scale-out.md: `parallel guideway run job.yaml --shard {}/8 ::: $(seq 8)`, then merge."""
+    p = subprocess.run(["parallel", "-j", "4", str(GUIDEWAY), "run", str(SMOKE), "--shard", "{}/8",
+                        "-j", "1", "--quiet", ":::", *map(str, range(1, 9))],
+                       cwd=tmp_path, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    parts = sorted((tmp_path / "results").glob("slurm-smoke.part-*-of-8.h5"))
+    assert len(parts) == 8
+    merged = tmp_path / "results" / "slurm-smoke.h5"
+    gw("merge", *parts, "-o", merged)
+    local = tmp_path / "local.h5"
+    gw("run", SMOKE, "-j", "2", "--quiet", "-o", local)
+    assert compare_cubes.compare(str(merged), str(local)) == 0
