@@ -26,26 +26,9 @@ import compare_cubes  # noqa: E402
 
 pytestmark = pytest.mark.skipif(not GUIDEWAY.exists(), reason=f"no guideway binary at {GUIDEWAY}")
 
-# A job slow enough (about 2 s per shard of 4 with -j 1: 4096 steps per span) that a shard can be
-# SIGKILLed while it is computing. Same physics as sweeps/slurm-smoke.yaml, finer Vc grid.
-SLOW_JOB = """\
-guideway: 1
-name: kill-test
-study: response
-solver: partial
-fixed:
-  La: 0.5
-  Lp: 0.1
-  Omega: 0.5
-  M: 0.5
-  xi_m: 0.02
-  steps_per_span: 4096
-sweep:
-  - grid:
-      k: [1, 3, 5]
-      Vc: {linspace: [0.05, 2.5, 400]}
-      xi_v: [0.1, 0.25]
-"""
+# A job slow enough (about 2 s per shard of 4 with -j 1) that a shard can be SIGKILLed while it
+# computes; shared with tests/slurm/run_slurm_test.sh.
+SLOW_JOB = ROOT / "tests" / "slurm" / "kill-test.yaml"
 SLOW_SHARDS = 4
 SLOW_CASES = 3 * 400 * 2
 
@@ -92,8 +75,7 @@ def run_shard_and_kill(job, out, shard, min_journal_bytes=20000, timeout=60.0):
 
 
 def test_shards_in_any_order_one_killed_merge_equals_single_machine(tmp_path):
-    job = tmp_path / "kill-test.yaml"
-    job.write_text(SLOW_JOB)
+    job = SLOW_JOB
     local = tmp_path / "local.h5"
     gw("run", job, "-j", "2", "--quiet", "-o", local)
 

@@ -12,8 +12,13 @@
 #   3. regenerate:   with every part complete the regenerated script submits only the merge; after
 #                    one part is deleted it submits an array of just that shard, and the re-merged
 #                    cube is again identical;
-#   4. must-show:    tests/python/test_scale_out.py (shards in any order, one SIGKILLed and re-run,
-#                    merge identical to -j 2; parts of different jobs and incomplete sets refused).
+#   4. kill:         tests/slurm/kill-test.yaml as a 4-task array; shard 1's guideway is SIGKILLed
+#                    mid-run, so its task FAILS and the afterok merge is CANCELLED; the regenerated
+#                    script submits --array=1 alone, which resumes from the journal, and the merge
+#                    equals a local -j 2 run bit for bit;
+#   5. must-show:    tests/python/test_scale_out.py (shards in any order, one SIGKILLed and re-run,
+#                    merge identical to -j 2; parts of different jobs and incomplete sets refused)
+#                    and tests/python/test_slurm_script.py.
 # Prints "slurm test: P passed, F failed" and exits non-zero if anything failed.
 #
 # Needs root (slurmd runs jobs as their user and must be root for that). Installs slurm-wlm and
@@ -256,7 +261,62 @@ else
   fail "submitting $TMP/work/rerun.sh"
 fi
 
-# --- 4. the issue's must-show, without Slurm (pytest) -------------------------------------------
+# --- 4. an array task SIGKILLed mid-run: merge cancelled, regenerate, resume, identical ---------
+KJOB=$ROOT/tests/slurm/kill-test.yaml
+KDIR=$TMP/work/kill
+KN=4
+mkdir -p "$KDIR"
+cd "$KDIR"
+OUT=$KDIR/results/kill-test.h5
+LOCAL=$KDIR/local.h5
+KPART=$KDIR/results/kill-test.part-1-of-$KN.h5
+"$GUIDEWAY" slurm "$KJOB" --tasks "$KN" --cpus-per-task 1 --partition debug --time 10 \
+  --script "$KDIR/submit.sh" 2>/dev/null
+if submit "$KDIR/submit.sh"; then
+  # Wait for shard 1 to have journaled some cases, then SIGKILL its guideway process (the pid in
+  # its lock file) as a node crash would: the array task fails, so the afterok merge is cancelled.
+  killed=""
+  t0=$SECONDS
+  while [ $((SECONDS - t0)) -lt "$TIMEOUT" ]; do
+    if [ -f "$KPART.journal" ] && [ "$(stat -c %s "$KPART.journal")" -ge 20000 ] && [ -s "$KPART.lock" ]; then
+      pid=$(tr -dc '0-9' <"$KPART.lock")
+      if [ -n "$pid" ] && [ "$(cat /proc/"$pid"/comm 2>/dev/null)" = guideway ]; then
+        kill -KILL "$pid" && killed=$pid
+      fi
+      break
+    fi
+    sleep 0.02
+  done
+  st_a=$(wait_job "$ARRAY_ID")
+  st_m=$(wait_job "$MERGE_ID")
+  counts=$("$GUIDEWAY" status "$KPART" 2>&1 | head -1)
+  if [ -z "$killed" ]; then
+    fail "shard 1/$KN of array $ARRAY_ID could not be killed mid-run (state '$st_a')"
+  elif [ "$st_m" != CANCELLED ] || [[ " $st_a " != *" FAILED "* ]] || [[ "$counts" != *" pending"* ]] ||
+       [[ "$counts" == *" 0 pending"* ]]; then
+    fail "after SIGKILL of shard 1 (pid $killed): array '$st_a', merge '$st_m', part: $counts"
+  else
+    pass "SIGKILL of shard 1/$KN (pid $killed) mid-run: array '$st_a', merge $MERGE_ID $st_m; $counts"
+    "$GUIDEWAY" slurm "$KJOB" --tasks "$KN" --cpus-per-task 1 --partition debug --time 10 \
+      --script "$KDIR/rerun.sh" 2>/dev/null
+    spec=$(grep -o -- '--array=[^ ]*' "$KDIR/rerun.sh")
+    "$GUIDEWAY" run "$KJOB" -j 2 --quiet -o "$LOCAL" 2>/dev/null
+    if [ "$spec" != "--array=1" ]; then
+      fail "regenerated after the kill: '${spec:-no array}', expected --array=1"
+    elif submit "$KDIR/rerun.sh"; then
+      check_merged "killed shard resubmitted alone ($spec) and resumed"
+      grep -h "computed now" "$KDIR"/results/slurm-logs/kill-test-shard-1-of-$KN-"$ARRAY_ID".out 2>/dev/null |
+        sed 's/^/    resumed: /'
+    else
+      fail "submitting $KDIR/rerun.sh"
+    fi
+  fi
+else
+  fail "submitting $KDIR/submit.sh"
+fi
+cd "$TMP/work"
+
+# --- 5. the issue's must-show, without Slurm (pytest) -------------------------------------------
 if GUIDEWAY_BINARY="$GUIDEWAY" "$PY" -m pytest -q -p no:cacheprovider \
      "$ROOT/tests/python/test_scale_out.py" "$ROOT/tests/python/test_slurm_script.py"; then
   pass "pytest test_scale_out.py test_slurm_script.py"
