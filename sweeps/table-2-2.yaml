@@ -1,6 +1,7 @@
 # Seed Table 2.2: accuracy of m = k modes against m = 2k and 3k in the fully coupled simulation
 # (80,000 lb air cushion vehicle, 100 ft single and three-span guideways; report section 2.5).
 # The report's values are withheld from our copy; docs/coupled.md lists what this engine gives.
+description: Seed Table 2.2 - mode-count study, fully coupled, m = k, 2k, 3k modes on 1- and 3-span 100 ft guideways at Vc 1 and 2
 guideway: 1
 name: table-2-2
 study: response

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The main job: installs what is missing, builds guideway, runs the report's design-table sweeps
+# (Tables 5.2-5.4 at 150 mph and 5.5-5.7 at 300 mph: 108 designs on the built-in defaults -
+# twin I-beam concrete spans, the dot-tlv-1975 comfort specification) and prints the tables.
+# Re-running resumes: finished designs are not recomputed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+G=build/release/guideway
+for job in tables-5-2-to-5-4 tables-5-5-to-5-7; do
+  "$G" run "sweeps/$job.yaml"
+done
+for job in tables-5-2-to-5-4 tables-5-5-to-5-7; do
+  echo
+  echo "## $(sed -n 's/^description: //p' "sweeps/$job.yaml")"
+  echo
+  "$G" table "results/$job.h5"
+done
