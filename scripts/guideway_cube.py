@@ -232,6 +232,28 @@ def _dim_names(ds: h5py.Dataset) -> List[Optional[str]]:
     return names
 
 
+def _parse_job(text) -> dict:
+    if not text:
+        return {}
+    try:
+        import yaml  # PyYAML, part of Debian's python3
+
+        job = yaml.safe_load(_text(text))
+        return job if isinstance(job, dict) else {}
+    except Exception:  # a cube is still plottable without its job text
+        return {}
+
+
+def _job_order(members: List[str], job: dict) -> List[str]:
+    """Members of a zip block in the job file's order (HDF5 lists datasets alphabetically)."""
+    for block in (job.get("sweep") or []) if isinstance(job.get("sweep"), list) else []:
+        for kind in ("zip", "list"):
+            keys = list((block or {}).get(kind) or {}) if isinstance(block, dict) else []
+            if keys and set(keys) == set(members):
+                return keys
+    return sorted(members)
+
+
 def format_number(v: float, digits: int = 4) -> str:
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return "nan"
@@ -254,6 +276,7 @@ class Cube:
     error: np.ndarray
     job: dict = field(default_factory=dict)
     solver_used: Optional[np.ndarray] = None
+    overrides: Dict[str, float] = field(default_factory=dict)  # --set KEY=VALUE, SI
 
     # -- reading
 
@@ -282,6 +305,7 @@ class Cube:
                 raise CubeError(f"{path}: /status has axes without dimension scales")
             names = listed
 
+        job = _parse_job(attrs.get("job_yaml"))
         known_outputs = set(RESPONSE_OUTPUTS) | set(DESIGN_OUTPUTS)
         listed_outputs = [n for n in _text(attrs.get("guideway_outputs", "")).split(",") if n]
         known_outputs |= set(listed_outputs)
@@ -307,6 +331,7 @@ class Cube:
                             and key not in known_outputs and key not in _BOOKKEEPING
                             and _dim_names(ds) == [name]):
                         members.append(key)
+                members = _job_order(members, job)
             coords = [read_coord(m, f[m]) for m in members] or [read_coord(name, scale)]
             dims.append(Dim(name, size, coords, True))
 
@@ -360,14 +385,6 @@ class Cube:
         case_id = _strings(f["case_id"][()]) if "case_id" in f else np.full(status.shape, "", object)
         error = _strings(f["error"][()]) if "error" in f else np.full(status.shape, "", object)
         solver_used = _strings(f["solver_used"][()]) if "solver_used" in f else None
-        job = {}
-        if attrs.get("job_yaml"):
-            try:
-                import yaml  # PyYAML, part of Debian's python3
-
-                job = yaml.safe_load(_text(attrs["job_yaml"])) or {}
-            except Exception:  # a cube is still plottable without its job text
-                job = {}
         return cls(path, attrs, dims, trailing, outputs, histories, status, case_id, error, job, solver_used)
 
     # -- description
@@ -448,7 +465,9 @@ class Cube:
         return parse_value(key, fixed[key])
 
     def parameter(self, key: str, index: Dict[str, int]) -> Optional[float]:
-        """Value (SI) of parameter ``key`` in the case at ``index`` (swept or fixed)."""
+        """Value (SI) of parameter ``key`` in the case at ``index`` (--set, swept, or fixed)."""
+        if key in self.overrides:
+            return self.overrides[key]
         for d in self.dims:
             for c in d.coords:
                 if c.name == key and not c.text:
@@ -503,6 +522,20 @@ def parse_selections(items: Sequence[str], cube: Cube) -> Dict[str, int]:
         name = name.strip()
         out[cube.dim(name).name] = cube.index_for(name, value.strip())
     return out
+
+
+def add_set_argument(parser) -> None:
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="supply a parameter the cube does not record, e.g. --set 'EI=9.66e12 lb*in^2' "
+                             "(weight, span_length, EI, mass_per_length, fv, M, Omega, Vc)")
+
+
+def apply_sets(cube: Cube, items: Sequence[str]) -> None:
+    for item in items or []:
+        if "=" not in item:
+            raise CubeError(f"--set {item!r}: expected KEY=VALUE")
+        key, value = (t.strip() for t in item.split("=", 1))
+        cube.overrides[key] = parse_value(key, value)
 
 
 # --------------------------------------------------------------------------- series

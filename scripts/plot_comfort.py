@@ -51,6 +51,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--comfort-scale", type=float,
                    help="multiplies the permissible levels (default: the job's comfort_scale, else 1)")
     p.add_argument("--units", choices=["si", "us"], default="us", help="units of the speed labels (default us)")
+    gc.add_set_argument(p)
     gc.add_common_arguments(p)
     return p
 
@@ -68,6 +69,7 @@ def comfort_choice(args, cube: gc.Cube):
 def build(args, cube: Optional[gc.Cube] = None):
     plt = gc.use_agg()
     cube = cube or gc.Cube.open(args.cube)
+    gc.apply_sets(cube, args.set)
     for needed in ("rms_front", "rms_rear", "freq_ratio"):
         cube.variable(needed)
     speeds = args.speeds

@@ -59,6 +59,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--tau", action="store_true", help="x axis in tau = omega* t instead of Vc tau / 2 pi")
     p.add_argument("--g", action="store_true",
                    help="accelerations in g (needs M and Omega, or weight, span_length, EI and fv)")
+    gc.add_set_argument(p)
     gc.add_common_arguments(p)
     return p
 
@@ -103,6 +104,7 @@ def matching_index(primary: gc.Cube, index: Dict[str, int], other: gc.Cube) -> D
 def build(args, cube: Optional[gc.Cube] = None, other: Optional[gc.Cube] = None):
     plt = gc.use_agg()
     cube = cube or gc.Cube.open(args.cube)
+    gc.apply_sets(cube, args.set)
     if args.compare and other is None:
         other = gc.Cube.open(args.compare)
     if not cube.histories:
