@@ -10,6 +10,9 @@
 #include <stdexcept>
 
 #include "guideway/constant_force.h"
+#include "guideway/coupled.h"
+#include "guideway/design.h"
+#include "guideway/section.h"
 #include "guideway/units.h"
 
 namespace guideway {
@@ -37,25 +40,10 @@ const std::vector<OutputInfo> kResponseOutputs = {
     {"force_variation", "1", "max |P/W - 1/2| / (1/2) of the suspension forces", Trailing::None},
     {"Yof_max", "1", "largest downward front pad deflection, in y*", Trailing::None},
     {"Yor_max", "1", "largest downward rear pad deflection, in y*", Trailing::None},
+    {"crossings", "1", "unit crossings simulated to reach the steady state (coupled solver)",
+     Trailing::None, true},
 };
 
-const std::vector<OutputInfo> kDesignOutputs = {
-    {"EI", "N m^2", "flexural rigidity of the span", Trailing::None},
-    {"I", "m^4", "second moment of area of the span section", Trailing::None},
-    {"area", "m^2", "cross-section area of the span", Trailing::None},
-    {"height", "m", "overall section height", Trailing::None},
-    {"f1", "Hz", "first natural frequency of the span, f*", Trailing::None},
-    {"Vc", "1", "crossing frequency ratio v / (l_s f*) of the design", Trailing::None},
-    {"ym", "m", "maximum dynamic mid-span deflection", Trailing::None},
-    {"deflection_ratio", "1", "maximum mid-span deflection over span length", Trailing::None},
-    {"stress", "Pa", "maximum dynamic bending stress at the extreme fibre", Trailing::None},
-    {"concrete_per_length", "m^3/m", "span material volume per guideway length", Trailing::None},
-    {"limiting_frequency", "Hz", "frequency of the harmonic that limits comfort", Trailing::None},
-    {"limiting_harmonic", "1", "index of the limiting harmonic", Trailing::None},
-    {"comfort_ratio", "1", "largest rms acceleration over its permissible level", Trailing::None},
-    {"iterations", "1", "iterations of the crossing-frequency root finder", Trailing::None},
-    {"converged", "1", "1 when the design iteration converged", Trailing::None},
-};
 
 // The guideway span's stiffness and mass per length, when the case describes them.
 struct SpanProperties {
@@ -72,10 +60,17 @@ SpanProperties span_properties(const ParamSet& p) {
     s.EI = *ei;
     s.rho_a = get_number(p, "mass_per_length");
     s.known = true;
-  } else if (find_number(p, "height")) {
-    throw ParamError("height",
-                     "a guideway given by its height needs the section families of the design "
-                     "study, which this build does not have; give EI and mass_per_length");
+  } else if (auto h = find_number(p, "height")) {
+    // A guideway given by its section: the family gives I and the area at this height.
+    SectionProperties sec;
+    try {
+      sec = section_from_text(get_text(p, "section")).at(*h);
+    } catch (const std::exception& e) {
+      throw ParamError("height", e.what());
+    }
+    s.EI = get_number(p, "E") * sec.I;
+    s.rho_a = get_number(p, "density") * sec.area;
+    s.known = true;
   }
   return s;
 }
@@ -98,7 +93,8 @@ PartialProblem response_problem(const ParamSet& p) {
   auto need_span = [&](const char* key) {
     if (!length || !span.known)
       throw ParamError(key, std::string(key) +
-                                " needs the span: give span_length and EI + mass_per_length");
+                                " needs the span: give span_length and either EI + "
+                                "mass_per_length or height (with section, E, density)");
   };
   if (auto vc = find_number(p, "Vc")) {
     q.Vc = *vc;
@@ -170,20 +166,86 @@ void put_partial_histories(CaseResult& r, const PartialResult& s, int k) {
                             s.midspan_deflection.begin() + static_cast<long>((i + 1) * n));
 }
 
+CoupledProblem coupled_problem(const PartialProblem& q, const ParamSet& p) {
+  if (!q.Omega)
+    throw ParamError("Omega", "the fully coupled solver needs the vehicle frequency scale: give "
+                              "Omega (or fv with the span's properties)");
+  if (!q.M)
+    throw ParamError("M", "the fully coupled solver needs the vehicle to span mass ratio: give M "
+                          "(or weight with the span's mass per length)");
+  CoupledProblem c;
+  c.k = q.k;
+  c.modes = q.modes;
+  c.Vc = q.Vc;
+  c.La = q.La;
+  c.Lp = q.Lp;
+  c.xi_m = q.xi_m;
+  c.camber = q.camber;
+  c.harmonics = q.harmonics;
+  c.steps_per_span = q.steps_per_span;
+  c.vehicle = q.vehicle;
+  c.Omega = q.Omega;
+  c.M = q.M;
+  c.steady_tol = get_number(p, "steady_tol");
+  c.max_crossings = get_int(p, "max_crossings");
+  c.histories = q.histories;
+  return c;
+}
+
+void put_coupled(CaseResult& r, const CoupledResult& s) {
+  put(r, "Ym", s.Ym);
+  put(r, "Mtm", s.Mtm);
+  r.outputs["Ym_span"] = s.Ym_span;
+  r.outputs["Mtm_span"] = s.Mtm_span;
+  r.outputs["af"] = s.af;
+  r.outputs["bf"] = s.bf;
+  r.outputs["ar"] = s.ar;
+  r.outputs["br"] = s.br;
+  r.outputs["freq_ratio"] = s.freq_ratio;
+  r.outputs["rms_front"] = s.rms_front;
+  r.outputs["rms_rear"] = s.rms_rear;
+  put(r, "peak_accel_front", s.peak_accel_front);
+  put(r, "peak_accel_rear", s.peak_accel_rear);
+  put(r, "peak_accel_front_g", s.peak_accel_front_g);
+  put(r, "peak_accel_rear_g", s.peak_accel_rear_g);
+  put(r, "force_variation", s.force_variation);
+  put(r, "Yof_max", s.Yof_max);
+  put(r, "Yor_max", s.Yor_max);
+  put(r, "crossings", s.crossings);
+}
+
+void put_coupled_histories(CaseResult& r, const CoupledResult& s) {
+  r.histories["s"] = s.s;
+  r.histories["Yof"] = s.Yof;
+  r.histories["Yor"] = s.Yor;
+  r.histories["accel_front"] = s.accel_front;
+  r.histories["accel_rear"] = s.accel_rear;
+  r.histories["force_front"] = s.force_front;
+  r.histories["force_rear"] = s.force_rear;
+}
+
+CaseResult run_coupled(const PartialProblem& q, const ParamSet& p) {
+  const CoupledResult s = solve_coupled(coupled_problem(q, p));
+  CaseResult r;
+  put_coupled(r, s);
+  if (q.histories) put_coupled_histories(r, s);
+  r.solver_used = "coupled";
+  return r;
+}
+
 CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
   PartialProblem q = response_problem(p);
   q.histories = spec.histories;
-  CaseResult r;
-  if (spec.solver == "coupled")
-    throw std::runtime_error("the fully coupled solver is not available in this build");
+  if (spec.solver == "coupled") return run_coupled(q, p);
   if (spec.solver == "auto" && !q.M)
     throw ParamError("M", "solver auto estimates the suspension force variation, which needs the "
                           "mass ratio: give M (or weight with the span's mass per length)");
   const PartialResult s = solve_partial(q);
+  // solver auto (seed section 3.5): the constant-force model is adequate while the suspension
+  // forces it implies vary by less than force_threshold (15 % by default).
   if (spec.solver == "auto" && s.force_variation > get_number(p, "force_threshold"))
-    throw std::runtime_error("estimated force variation " + std::to_string(s.force_variation) +
-                             " exceeds force_threshold, and the fully coupled solver is not "
-                             "available in this build");
+    return run_coupled(q, p);
+  CaseResult r;
   put_partial(r, s);
   if (spec.histories) put_partial_histories(r, s, q.k);
   r.solver_used = "partial";
@@ -193,7 +255,7 @@ CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
 }  // namespace
 
 const std::vector<OutputInfo>& outputs_for(std::string_view study) {
-  if (study == "design") return kDesignOutputs;
+  if (study == "design") return design_outputs();
   return kResponseOutputs;
 }
 
@@ -202,10 +264,10 @@ CaseResult run_case(const CaseSpec& spec) {
     const ParamSet p = complete_parameters(spec.study, spec.solver, spec.params);
     CaseResult r;
     if (spec.study == "response") r = run_response(spec, p);
-    else if (spec.study == "design")
-      throw std::runtime_error("design studies are not available in this build");
+    else if (spec.study == "design") r = run_design_case(p, spec.histories);
     else
       throw ParamError("study", "study must be response or design, got '" + spec.study + "'");
+    if (r.status == CaseStatus::Failed) return r;  // a design the family cannot reach, say
     r.status = CaseStatus::Done;
     for (const auto& [name, values] : r.outputs)
       for (double v : values)
