@@ -299,7 +299,7 @@ class Cube:
         status_ds = f["status"]
         names = _dim_names(status_ds)
         if None in names:  # no dimension scales: fall back on the writer's list of names
-            listed = _text(attrs.get("guideway_dims", "")).split(",")
+            listed = re.split(r"[,\s]+", _text(attrs.get("guideway_dims", "")))
             listed = [n for n in listed if n]
             if len(listed) != status_ds.ndim:
                 raise CubeError(f"{path}: /status has axes without dimension scales")
@@ -307,7 +307,7 @@ class Cube:
 
         job = _parse_job(attrs.get("job_yaml"))
         known_outputs = set(RESPONSE_OUTPUTS) | set(DESIGN_OUTPUTS)
-        listed_outputs = [n for n in _text(attrs.get("guideway_outputs", "")).split(",") if n]
+        listed_outputs = [n for n in re.split(r"[,\s]+", _text(attrs.get("guideway_outputs", ""))) if n]
         known_outputs |= set(listed_outputs)
 
         def read_coord(name: str, ds: h5py.Dataset) -> Coordinate:
@@ -324,7 +324,7 @@ class Cube:
             if not indexed:
                 dims.append(Dim(name, size, [read_coord(name, scale)]))
                 continue
-            members = [m for m in _text(scale.attrs.get("guideway_members", "")).split(",") if m]
+            members = [m for m in re.split(r"[,\s]+", _text(scale.attrs.get("guideway_members", ""))) if m]
             if not members:  # find the 1-D datasets attached to this scale
                 for key, ds in f.items():
                     if (isinstance(ds, h5py.Dataset) and ds.ndim == 1 and key != name

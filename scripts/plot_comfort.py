@@ -81,7 +81,7 @@ def build(args, cube: Optional[gc.Cube] = None):
     ends = ["front", "rear"] if args.end == "both" else [args.end]
     name, scale = comfort_choice(args, cube)
 
-    fig, ax = plt.subplots(figsize=(7.0, 4.8))
+    fig, ax = plt.subplots(figsize=(8.6, 4.8))
     drawn = []
     freq_series, _ = gc.extract_series(cube, "freq_ratio", "harmonic", select, groups, args.units)
     for j, fs in enumerate(freq_series):
@@ -115,7 +115,15 @@ def build(args, cube: Optional[gc.Cube] = None):
     ax.set_xlabel("frequency of the harmonic [Hz]")
     ax.set_ylabel("rms body acceleration [g]")
     ax.grid(True, which="both", alpha=0.25)
-    ax.legend(fontsize=7, loc="best")
+    # Legend: one entry per case (colour), one per attachment point (marker), the comfort curve.
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=f"C{j}", lw=1.5, label=fs.label or cube.name) for j, fs in enumerate(freq_series)]
+    handles += [Line2D([], [], color="0.3", marker=ENDS[e][1], ls=ENDS[e][2], lw=0.8,
+                       mfc="none" if e == "rear" else "0.3", label=f"{e} attachment point") for e in ends]
+    handles.append(Line2D([], [], color="k", lw=2.0, label=f"{name} (reconstructed Fig. 4.1)"
+                          + (f" x {scale:g}" if scale != 1 else "")))
+    ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     held = ", ".join(cube.all_dims()[d].label(i, args.units) for d, i in select.items())
     ax.set_title(args.title or f"{cube.name}: rms acceleration per harmonic" + (f" ({held})" if held else ""),
                  fontsize=10)

@@ -171,6 +171,8 @@ def build(args, cube: Optional[gc.Cube] = None, other: Optional[gc.Cube] = None)
                     if ys is None:
                         continue
                     x, y = finite_pair(xs * xscale, ys * scale)
+                    if x.size == 0:  # e.g. span 3 of a single-span case in a cube that also has k = 3
+                        continue
                     label = f"{what}, {who}" + (" (constant force)" if constant else "")
                     ax.plot(x, y, ls=style, color=f"C{j}", lw=1.4 if style == "solid" else 1.2, label=label)
                     drawn.append(gc.Series(x, y, dict(idx), label, extra={

@@ -83,7 +83,7 @@ def fmt(v: float, unit: str = "") -> str:
     a = abs(v)
     if a != 0 and (a >= 1e5 or a < 1e-3):
         mant, exp = f"{v:.3e}".split("e")
-        return f"{float(mant):.3g}×10<sup>{int(exp)}</sup>"
+        return f"{float(mant):.4g}×10<sup>{int(exp)}</sup>"
     return f"{v:.4g}"
 
 
