@@ -325,7 +325,16 @@ class Cube:
                 dims.append(Dim(name, size, [read_coord(name, scale)]))
                 continue
             members = [m for m in re.split(r"[,\s]+", _text(scale.attrs.get("guideway_members", ""))) if m]
-            if not members:  # find the 1-D datasets attached to this scale
+            attached = lambda key: (key in f and isinstance(f[key], h5py.Dataset) and f[key].ndim == 1
+                                    and _dim_names(f[key]) == [name])
+            if not members:  # the job's zip block whose keys are attached to this scale
+                for block in job.get("sweep") or [] if isinstance(job.get("sweep"), list) else []:
+                    keys = [k for kind in ("zip", "list") for k in ((block or {}).get(kind) or {})] \
+                        if isinstance(block, dict) else []
+                    if keys and all(attached(k) for k in keys):
+                        members = keys
+                        break
+            if not members:  # else every 1-D dataset attached to this scale that is not an output
                 for key, ds in f.items():
                     if (isinstance(ds, h5py.Dataset) and ds.ndim == 1 and key != name
                             and key not in known_outputs and key not in _BOOKKEEPING
@@ -367,10 +376,8 @@ class Cube:
         for key, ds in f.items():
             if not isinstance(ds, h5py.Dataset) or key in _BOOKKEEPING or key in TRAILING_DIMS:
                 continue
-            if key in coord_names and key not in known_outputs:
-                continue
-            if key in coord_names and ds.ndim <= 1 and key in sweep_names:
-                continue  # a swept parameter that shares an output's name
+            if key in coord_names:
+                continue  # a swept key (one HDF5 path cannot be both a coordinate and an output)
             if ds.dtype.kind != "f":
                 continue
             outputs[key] = read_variable(key, ds)

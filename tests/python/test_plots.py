@@ -11,6 +11,7 @@ checked too, with its source and tolerance.
 Run: /usr/bin/python3 -m pytest tests/python/test_plots.py
 """
 
+import html
 import html.parser
 import json
 import math
@@ -44,13 +45,13 @@ G0 = 9.80665
 # ----------------------------------------------------------------------------- helpers
 
 
-def engine_cube(tmp_path_factory, job_name):
+def engine_cube(tmp_path_factory, job_name, expect_rc=0):
     if not BINARY.exists():
         pytest.fail(f"no guideway binary at {BINARY}: build it (scripts/build.sh) or set GUIDEWAY_BINARY")
     out = tmp_path_factory.mktemp(job_name) / f"{job_name}.h5"
     r = subprocess.run([str(BINARY), "run", str(JOBS / f"{job_name}.yaml"), "-o", str(out)],
                        capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, f"guideway run {job_name} exited {r.returncode}:\n{r.stdout}\n{r.stderr}"
+    assert r.returncode == expect_rc, f"guideway run {job_name} exited {r.returncode}:\n{r.stdout}\n{r.stderr}"
     assert out.exists()
     return out
 
@@ -141,6 +142,11 @@ def design(tmp_path_factory):
 @pytest.fixture(scope="module")
 def systems(tmp_path_factory):
     return engine_cube(tmp_path_factory, "plots-systems-partial"), engine_cube(tmp_path_factory, "plots-systems-coupled")
+
+
+@pytest.fixture(scope="module")
+def failures(tmp_path_factory):
+    return engine_cube(tmp_path_factory, "plots-failures", expect_rc=1)  # contract: 1 = some cases failed
 
 
 # ----------------------------------------------------------------------------- every script
@@ -500,6 +506,27 @@ def test_report_response_cube(fig31, hist, tmp_path):
     out2 = tmp_path / "h"
     script("report.py", hist, "-o", out2)
     assert "histories.png" in parse_page(out2 / "index.html").images
+
+
+def test_failed_case_is_a_gap_and_listed_in_the_report(failures, tmp_path):
+    data = tmp_path / "f.json"
+    script("plot_response.py", failures, "-o", tmp_path / "f.png", "--data-out", data)
+    d = load_json(data)
+    assert d["x"] == {"name": "Vc", "dim": "zip1", "units": "", "si_factor": 1.0}  # a zip member as x
+    (s,) = d["series"]
+    with h5py.File(failures, "r") as f:
+        status = f["status"][()]
+        assert list(status) == [1, 2]
+        assert_same(arr(s["x"]), f["Vc"][()], what="Vc member of zip1")
+        assert s["y"][1] is None and s["y"][0] == pytest.approx(f["Ym"][0], rel=1e-12)
+        message = f["error"][1].decode() if isinstance(f["error"][1], bytes) else f["error"][1]
+        case_id = f["case_id"][1].decode() if isinstance(f["case_id"][1], bytes) else f["case_id"][1]
+    assert "steady state not reached" in message
+    out = tmp_path / "r"
+    script("report.py", failures, "-o", out)
+    text = (out / "index.html").read_text()
+    assert "1 done, 1 failed, 0 pending" in text
+    assert f"<code>{case_id}</code>" in text and html.escape(message) in text
 
 
 # ----------------------------------------------------------------------------- the reader itself
