@@ -193,10 +193,11 @@ OUT=$TMP/work/results/slurm-smoke.h5
 rc=$?
 [ "$rc" -le 1 ] || fail "local guideway run -j 2 exited $rc"
 
-# Submits a generated script; sets ARRAY_ID (may be empty) and MERGE_ID.
+# Submits a generated script (`submit SCRIPT`, or `submit -- COMMAND...` for guideway slurm
+# --submit); sets ARRAY_ID (may be empty) and MERGE_ID from the lines the script prints.
 submit() {
-  local script=$1 log
-  log=$(bash "$script" 2>&1)
+  local log
+  if [ "$1" = -- ]; then shift; log=$("$@" 2>&1); else log=$(bash "$1" 2>&1); fi
   local rc=$?
   echo "$log" | sed 's/^/    /'
   ARRAY_ID=$(echo "$log" | sed -n 's/^guideway slurm: shard array job \([0-9]*\).*/\1/p')
@@ -248,17 +249,18 @@ else
   fail "submitting $TMP/work/again.sh"
 fi
 
+# This time generate and submit in one step (--submit).
 LOST=2
-rm -f "$TMP/work/results/slurm-smoke.part-$LOST-of-$TASKS.h5"*
-"$GUIDEWAY" slurm "$JOB" --tasks "$TASKS" --cpus-per-task 1 --partition debug --time 10 \
-  --script "$TMP/work/rerun.sh" 2>/dev/null
-spec=$(grep -o -- '--array=[^ ]*' "$TMP/work/rerun.sh")
-if [ "$spec" != "--array=$LOST" ]; then
-  fail "after deleting part $LOST the regenerated script has '${spec:-no array}', expected --array=$LOST"
-elif rm -f "$OUT" && submit "$TMP/work/rerun.sh"; then
-  check_merged "regenerated after losing part $LOST ($spec)"
+rm -f "$TMP/work/results/slurm-smoke.part-$LOST-of-$TASKS.h5"* "$OUT"
+if submit -- "$GUIDEWAY" slurm "$JOB" --tasks "$TASKS" --cpus-per-task 1 --partition debug \
+     --time 10 --script "$TMP/work/rerun.sh" --submit; then
+  spec=$(grep -o -- '--array=[^ ]*' "$TMP/work/rerun.sh")
+  if [ "$spec" != "--array=$LOST" ]; then
+    fail "after deleting part $LOST the regenerated script has '${spec:-no array}', expected --array=$LOST"
+  fi
+  check_merged "guideway slurm --submit after losing part $LOST ($spec)"
 else
-  fail "submitting $TMP/work/rerun.sh"
+  fail "guideway slurm --submit"
 fi
 
 # --- 4. an array task SIGKILLed mid-run: merge cancelled, regenerate, resume, identical ---------
