@@ -9,7 +9,5 @@ scripts/build.sh
 export GUIDEWAY_BINARY="$PWD/build/release/guideway"
 ctest --test-dir build/release --output-on-failure -j2
 /usr/bin/python3 -m pytest -q tests/python
-if [ -x tests/slurm/run_slurm_test.sh ]; then
-  tests/slurm/run_slurm_test.sh
-fi
+GUIDEWAY_SCALE_OUT_PYTEST_DONE=1 tests/slurm/run_slurm_test.sh
 echo "test.sh: all tests passed"

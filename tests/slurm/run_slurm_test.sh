@@ -319,7 +319,11 @@ fi
 cd "$TMP/work"
 
 # --- 5. the must-show, without Slurm (pytest) -------------------------------------------
-if GUIDEWAY_BINARY="$GUIDEWAY" "$PY" -m pytest -q -p no:cacheprovider \
+# scripts/test.sh has just run these with the rest of tests/python and sets
+# GUIDEWAY_SCALE_OUT_PYTEST_DONE=1; run on its own, the script runs them itself.
+if [ "${GUIDEWAY_SCALE_OUT_PYTEST_DONE:-0}" = 1 ]; then
+  say "pytest test_scale_out.py test_slurm_script.py: already run by scripts/test.sh"
+elif GUIDEWAY_BINARY="$GUIDEWAY" "$PY" -m pytest -q -p no:cacheprovider \
      "$ROOT/tests/python/test_scale_out.py" "$ROOT/tests/python/test_slurm_script.py"; then
   pass "pytest test_scale_out.py test_slurm_script.py"
 else
