@@ -1,10 +1,14 @@
-// Throughput of the sweep runner (sweep.h) on cheap partially coupled cases with -j1 and -j2, and
-// the cost of storage: journal appends and cube assembly as fractions of the run's wall time.
-// A second benchmark runs a trivial case function, so its time is the runner's overhead per case.
-// Run: build/guideway_bench --benchmark_filter=Sweep --benchmark_repetitions=3
+// Throughput of the sweep runner (sweep.h) with -j1 and -j2, and the cost of storage: journal
+// appends plus cube filling and writing, as fractions of the whole run (planning included).
+// Issue 5's targets are for a 100,000-case partially coupled sweep: -j2 at >= 1.8x the
+// throughput of -j1, storage <= 5 % of the run, a resume of the finished sweep to "nothing to
+// do" in <= 2 s. A small 400-case sweep and a trivial case function (the runner's own cost per
+// case) are measured too.
+// Run: build/release/guideway_bench --benchmark_filter=Sweep --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <sstream>
 
@@ -34,6 +38,23 @@ sweep:
       M: [0.0, 0.1]
 )";
 
+// 2 x 50 x 1000 = 100,000 partially coupled cases (two-pad vehicle, default resolution).
+const char* kJob100k = R"(guideway: 1
+name: bench-sweep-100k
+study: response
+solver: partial
+fixed:
+  La: 0.5
+  Lp: 0.3
+  Omega: 1.7
+  M: 0.2
+sweep:
+  - grid:
+      k: [1, 2]
+      xi_m: {linspace: [0, 0.1, 50]}
+      Vc: {linspace: [0.05, 2.5, 1000]}
+)";
+
 std::filesystem::path scratch(const char* tag) {
   auto dir = std::filesystem::temp_directory_path() /
              ("guideway-bench-" + std::string(tag) + "-" + std::to_string(::getpid()));
@@ -41,8 +62,9 @@ std::filesystem::path scratch(const char* tag) {
   return dir;
 }
 
-void run_bench(benchmark::State& state, const CaseFunction& fn, const char* tag) {
-  const Job job = parse_job(kJob, "bench.yaml");
+void run_bench(benchmark::State& state, const CaseFunction& fn, const char* tag,
+               const char* job_text = kJob) {
+  const Job job = parse_job(job_text, "bench.yaml");
   const auto dir = scratch(tag);
   std::ostringstream log;
   SweepOptions o;
@@ -52,19 +74,41 @@ void run_bench(benchmark::State& state, const CaseFunction& fn, const char* tag)
   o.quiet = true;
   o.log = &log;
   o.catalogue = outputs_for(job.study);
-  double run = 0, journal = 0, cube = 0;
+  double total = 0, journal = 0, cube = 0;
   std::size_t cases = 0;
   for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
     const SweepSummary s = run_sweep(job, o, fn);
-    run += s.run_seconds;
-    journal += s.journal_seconds;
-    cube += s.cube_seconds;
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    journal += s.journal_seconds;  // appends and cube filling, in the writer
+    cube += s.cube_seconds;        // writing the cube file
     cases += s.computed;
   }
-  state.counters["cases_per_s"] = benchmark::Counter(static_cast<double>(cases) / run);
-  state.counters["journal_frac"] = journal / (run + cube);
-  state.counters["cube_frac"] = cube / (run + cube);
-  state.counters["us_per_case"] = 1e6 * (run + cube) / static_cast<double>(cases);
+  // Whole runs: planning (case ids), computing, journal, cube.
+  state.counters["cases_per_s"] = benchmark::Counter(static_cast<double>(cases) / total);
+  state.counters["storage_frac"] = (journal + cube) / total;
+  state.counters["us_per_case"] = 1e6 * total / static_cast<double>(cases);
+  std::filesystem::remove_all(dir);
+}
+
+void BM_Sweep100k(benchmark::State& state) { run_bench(state, run_case, "100k", kJob100k); }
+
+// A second run of a finished 100,000-case sweep: plan, read the journal, nothing to do.
+void BM_SweepResume100k(benchmark::State& state) {
+  const Job job = parse_job(kJob100k, "bench.yaml");
+  const auto dir = scratch("resume");
+  std::ostringstream log;
+  SweepOptions o;
+  o.output = dir / "bench.h5";
+  o.jobs = static_cast<int>(state.range(0));
+  o.quiet = true;
+  o.log = &log;
+  o.catalogue = outputs_for(job.study);
+  run_sweep(job, o, run_case);
+  for (auto _ : state) {
+    const SweepSummary s = run_sweep(job, o, run_case);
+    if (s.computed != 0) state.SkipWithError("the resume computed cases");
+  }
   std::filesystem::remove_all(dir);
 }
 
@@ -84,5 +128,7 @@ void BM_SweepOverhead(benchmark::State& state) { run_bench(state, trivial_case, 
 
 }  // namespace
 
+BENCHMARK(BM_Sweep100k)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_SweepResume100k)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_SweepPartial)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SweepOverhead)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

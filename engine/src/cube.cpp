@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <ctime>
 #include <limits>
@@ -130,9 +131,20 @@ std::size_t Cube::trailing_length(TrailingDim t) const {
 
 // ---------------------------------------------------------------- assembly
 
-Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
-                   const std::vector<OutputInfo>& catalogue) {
-  Cube cube;
+namespace {
+void copy_le_doubles(std::vector<double>& data, std::size_t at, std::size_t n,
+                     const unsigned char* bytes) {
+  for (std::size_t k = 0; k < n; ++k) {
+    std::uint64_t u = 0;
+    for (int b = 0; b < 8; ++b) u |= static_cast<std::uint64_t>(bytes[8 * k + b]) << (8 * b);
+    data[at + k] = std::bit_cast<double>(u);
+  }
+}
+}  // namespace
+
+CubeBuilder::CubeBuilder(const Job& job, const Plan& plan, const std::vector<OutputInfo>& catalogue)
+    : job_(&job), plan_(&plan) {
+  Cube& cube = cube_;
   for (const auto& d : job.dims) {
     CubeDim cd;
     cd.name = d.name;
@@ -142,7 +154,7 @@ Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
       cd.coords.push_back(coordinate_of(d.members[m], d.values.at(m)));
     cube.dims.push_back(std::move(cd));
   }
-  const std::size_t cells = plan.ids.size();
+  cells_ = plan.ids.size();
 
   // Which outputs: the requested ones, else the study's (coupled-only ones only when the
   // coupled solver may run).
@@ -169,7 +181,7 @@ Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
     any_span = any_span || info->trailing == Trailing::Span;
   }
   // Trailing lengths start at 1 and grow (re-striding the arrays) when a longer case appears:
-  // the result is max over cases, whatever the order records are read in.
+  // the result is max over cases, whatever the order records arrive in.
   cube.harmonic = any_harmonic ? 1 : 0;
   cube.span = any_span ? 1 : 0;
   cube.sample = 0;
@@ -179,91 +191,138 @@ Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
     v.units = info->units;
     v.long_name = info->long_name;
     v.trailing = trailing_of(info->trailing);
-    v.data.assign(cells * cube.trailing_length(v.trailing), kNaN);
+    v.data.assign(cells_ * cube.trailing_length(v.trailing), kNaN);
+    output_index_.emplace(v.name, cube.outputs.size());
     cube.outputs.push_back(std::move(v));
   }
-  std::map<std::string, CubeVariable> histories;  // sorted by name
-  cube.status.assign(cells, 0);
+  cube.status.assign(cells_, 0);
   cube.case_id = plan.ids;
-  cube.error.assign(cells, "");
-  cube.solver_used.assign(cells, "");
-
-  auto restride = [&](CubeVariable& v, std::size_t old_t, std::size_t new_t) {
-    std::vector<double> data(cells * new_t, kNaN);
-    for (std::size_t i = 0; i < cells; ++i)
-      std::copy_n(v.data.begin() + static_cast<std::ptrdiff_t>(i * old_t), old_t,
-                  data.begin() + static_cast<std::ptrdiff_t>(i * new_t));
-    v.data = std::move(data);
-  };
-  auto grow = [&](TrailingDim t, std::size_t needed) {
-    std::size_t& current = t == TrailingDim::Harmonic ? cube.harmonic
-                           : t == TrailingDim::Span   ? cube.span
-                                                      : cube.sample;
-    if (needed <= current) return;
-    for (auto& v : cube.outputs)
-      if (v.trailing == t) restride(v, current, needed);
-    if (t == TrailingDim::Sample)
-      for (auto& [name, v] : histories) restride(v, current, needed);
-    current = needed;
-  };
+  cube.error.assign(cells_, "");
+  cube.solver_used.assign(cells_, "");
 
   // Cells of each id (an id may fill several cells), owned by this shard.
-  std::unordered_map<std::string, std::size_t> first_cell;
-  std::vector<std::size_t> next_cell(cells, cells);
-  {
-    std::unordered_map<std::string, std::size_t> last_cell;
-    for (std::size_t i = 0; i < cells; ++i) {
-      if (!plan.shard.owns(i)) continue;
-      auto [it, inserted] = last_cell.try_emplace(plan.ids[i], i);
-      if (inserted)
-        first_cell.emplace(plan.ids[i], i);
-      else {
-        next_cell[it->second] = i;
-        it->second = i;
-      }
+  next_cell_.assign(cells_, cells_);
+  std::unordered_map<std::string_view, std::size_t> last_cell;
+  for (std::size_t i = 0; i < cells_; ++i) {
+    if (!plan.shard.owns(i)) continue;
+    auto [it, inserted] = last_cell.try_emplace(plan.ids[i], i);
+    if (inserted) {
+      first_cell_.emplace(plan.ids[i], i);
+    } else {
+      next_cell_[it->second] = i;
+      it->second = i;
     }
   }
+}
 
-  // One sequential pass over the journal: the latest record of each id into its cells.
-  journal.for_each_latest([&](const CaseRecord& r) {
-    auto cell = first_cell.find(r.case_id);
-    if (cell == first_cell.end()) return;  // not in this plan
-    for (const auto& v : cube.outputs) {
-      if (v.trailing == TrailingDim::None) continue;
-      auto it = r.outputs.find(v.name);
-      if (it != r.outputs.end()) grow(v.trailing, it->second.size());
-    }
-    if (job.histories)
-      for (const auto& [name, values] : r.histories) {
-        grow(TrailingDim::Sample, std::max<std::size_t>(values.size(), 1));
-        if (!histories.count(name)) {
-          CubeVariable v;
-          v.name = name;
-          v.units = "1";  // the engine's histories are in the report's nondimensional units
-          v.long_name = "time history: " + name;
-          v.trailing = TrailingDim::Sample;
-          v.data.assign(cells * cube.sample, kNaN);
-          histories.emplace(name, std::move(v));
-        }
-      }
-    auto fill = [&](CubeVariable& v, const std::map<std::string, std::vector<double>>& source,
-                    std::size_t i) {
-      auto it = source.find(v.name);
-      if (it == source.end()) return;
-      const std::size_t t = cube.trailing_length(v.trailing);
-      const std::size_t n = std::min(t, it->second.size());
-      std::copy_n(it->second.begin(), n, v.data.begin() + static_cast<std::ptrdiff_t>(i * t));
-    };
-    for (std::size_t i = cell->second; i < cells; i = next_cell[i]) {
-      cube.status[i] = static_cast<std::uint8_t>(r.status);
-      cube.error[i] = r.error;
-      cube.solver_used[i] = r.solver_used;
-      for (auto& v : cube.outputs) fill(v, r.outputs, i);
-      for (auto& [name, v] : histories) fill(v, r.histories, i);
-    }
+void CubeBuilder::restride(CubeVariable& v, std::size_t old_t, std::size_t new_t) {
+  std::vector<double> data(cells_ * new_t, kNaN);
+  for (std::size_t i = 0; i < cells_; ++i)
+    std::copy_n(v.data.begin() + static_cast<std::ptrdiff_t>(i * old_t), old_t,
+                data.begin() + static_cast<std::ptrdiff_t>(i * new_t));
+  v.data = std::move(data);
+}
+
+void CubeBuilder::grow(TrailingDim t, std::size_t needed) {
+  std::size_t& current = t == TrailingDim::Harmonic ? cube_.harmonic
+                         : t == TrailingDim::Span   ? cube_.span
+                                                    : cube_.sample;
+  if (needed <= current) return;
+  for (auto& v : cube_.outputs)
+    if (v.trailing == t) restride(v, current, needed);
+  if (t == TrailingDim::Sample)
+    for (auto& [name, v] : histories_) restride(v, current, needed);
+  current = needed;
+}
+
+CubeVariable& CubeBuilder::history(std::string_view name) {
+  auto it = histories_.find(name);
+  if (it == histories_.end()) {
+    CubeVariable v;
+    v.name = std::string(name);
+    v.units = "1";  // the engine's histories are in the report's nondimensional units
+    v.long_name = "time history: " + v.name;
+    v.trailing = TrailingDim::Sample;
+    v.data.assign(cells_ * cube_.sample, kNaN);
+    it = histories_.emplace(v.name, std::move(v)).first;
+  }
+  return it->second;
+}
+
+// The one fill routine behind both kinds of record: `outputs(visit)` / `histories(visit)` call
+// visit(name, count, copy) where copy(data, at, n) writes the first n values at data[at...].
+template <class Outputs, class Histories>
+void CubeBuilder::fill(std::string_view case_id, CaseStatus status, std::string_view solver_used,
+                       std::string_view error, Outputs&& outputs, Histories&& histories) {
+  const auto cell = first_cell_.find(case_id);
+  if (cell == first_cell_.end()) return;  // not in this plan (or another shard's)
+  outputs([&](std::string_view name, std::size_t n, const auto&) {
+    const auto it = output_index_.find(name);
+    if (it != output_index_.end() && cube_.outputs[it->second].trailing != TrailingDim::None)
+      grow(cube_.outputs[it->second].trailing, n);
   });
-  for (auto& [name, v] : histories) cube.histories.push_back(std::move(v));
+  if (job_->histories)
+    histories([&](std::string_view name, std::size_t n, const auto&) {
+      grow(TrailingDim::Sample, std::max<std::size_t>(n, 1));
+      history(name);
+    });
+  for (std::size_t i = cell->second; i < cells_; i = next_cell_[i]) {
+    cube_.status[i] = static_cast<std::uint8_t>(status);
+    cube_.error[i] = error;
+    cube_.solver_used[i] = solver_used;
+    outputs([&](std::string_view name, std::size_t n, const auto& copy) {
+      const auto it = output_index_.find(name);
+      if (it == output_index_.end()) return;
+      CubeVariable& v = cube_.outputs[it->second];
+      const std::size_t t = cube_.trailing_length(v.trailing);
+      copy(v.data, i * t, std::min(t, n));
+    });
+    if (job_->histories)
+      histories([&](std::string_view name, std::size_t n, const auto& copy) {
+        copy(history(name).data, i * cube_.sample, std::min(cube_.sample, n));
+      });
+  }
+}
 
+void CubeBuilder::add(const CaseRecord& r) {
+  auto series = [](const std::map<std::string, std::vector<double>>& m) {
+    return [&m](const auto& visit) {
+      for (const auto& [name, values] : m) {
+        const auto copy = [&values](std::vector<double>& data, std::size_t at, std::size_t n) {
+          std::copy_n(values.begin(), n, data.begin() + static_cast<std::ptrdiff_t>(at));
+        };
+        visit(std::string_view(name), values.size(), copy);
+      }
+    };
+  };
+  fill(r.case_id, r.status, r.solver_used, r.error, series(r.outputs), series(r.histories));
+}
+
+void CubeBuilder::add(const Journal::RecordView& r) {
+  auto series = [](const Journal::RecordView& view, bool histories) {
+    return [&view, histories](const auto& visit) {
+      const auto each = [&visit](std::string_view name, std::size_t n, const unsigned char* bytes) {
+        const auto copy = [bytes](std::vector<double>& data, std::size_t at, std::size_t m) {
+          copy_le_doubles(data, at, m, bytes);
+        };
+        visit(name, n, copy);
+      };
+      if (histories) view.for_each_history(each);
+      else view.for_each_output(each);
+    };
+  };
+  fill(r.case_id, r.status, r.solver_used, r.error, series(r, false), series(r, true));
+}
+
+void CubeBuilder::add_journal(const Journal& journal) {
+  journal.for_each_latest_view([&](const Journal::RecordView& r) { add(r); });
+}
+
+Cube CubeBuilder::finish(const Journal& journal) {
+  Cube cube = std::move(cube_);
+  for (auto& [name, v] : histories_) cube.histories.push_back(std::move(v));
+  histories_.clear();
+  const Job& job = *job_;
   cube.attrs["engine_version"] = engine_version();
   cube.attrs["git_commit"] = git_commit();
   cube.attrs["job_sha256"] = job.sha256;
@@ -272,9 +331,17 @@ Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
   cube.attrs["created"] = iso8601_utc_now();
   cube.attrs["study"] = job.study;
   cube.attrs["solver"] = job.solver;
-  if (plan.shard.partial())
-    cube.attrs["shard"] = std::to_string(plan.shard.index) + "/" + std::to_string(plan.shard.count);
+  cube.attrs["journal_end"] = std::to_string(journal.end_offset());
+  if (plan_->shard.partial())
+    cube.attrs["shard"] = std::to_string(plan_->shard.index) + "/" + std::to_string(plan_->shard.count);
   return cube;
+}
+
+Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
+                   const std::vector<OutputInfo>& catalogue) {
+  CubeBuilder builder(job, plan, catalogue);
+  builder.add_journal(journal);
+  return builder.finish(journal);
 }
 
 // ---------------------------------------------------------------- writing

@@ -21,22 +21,38 @@ namespace guideway {
 // ---------------------------------------------------------------- CRC-32
 
 namespace {
-constexpr std::array<std::uint32_t, 256> make_crc_table() {
-  std::array<std::uint32_t, 256> table{};
+// Slicing-by-8 tables: kCrc[0] is the byte-wise table of the reflected polynomial 0xEDB88320;
+// kCrc[t][n] is the CRC of byte n followed by t zero bytes, so eight bytes fold in one step.
+using CrcTables = std::array<std::array<std::uint32_t, 256>, 8>;
+constexpr CrcTables make_crc_tables() {
+  CrcTables t{};
   for (std::uint32_t n = 0; n < 256; ++n) {
     std::uint32_t c = n;
     for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[n] = c;
+    t[0][n] = c;
   }
-  return table;
+  for (std::size_t k = 1; k < 8; ++k)
+    for (std::uint32_t n = 0; n < 256; ++n) t[k][n] = (t[k - 1][n] >> 8) ^ t[0][t[k - 1][n] & 0xFFu];
+  return t;
 }
-constexpr auto kCrcTable = make_crc_table();
+constexpr CrcTables kCrc = make_crc_tables();
+
+std::uint32_t load_le32(const unsigned char* p) {
+  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
+         static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
+}
 }  // namespace
 
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t seed) {
   const auto* p = static_cast<const unsigned char*>(data);
   std::uint32_t c = seed ^ 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < size; ++i) c = kCrcTable[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
+  for (; size >= 8; size -= 8, p += 8) {
+    const std::uint32_t lo = load_le32(p) ^ c, hi = load_le32(p + 4);
+    c = kCrc[7][lo & 0xFFu] ^ kCrc[6][(lo >> 8) & 0xFFu] ^ kCrc[5][(lo >> 16) & 0xFFu] ^
+        kCrc[4][lo >> 24] ^ kCrc[3][hi & 0xFFu] ^ kCrc[2][(hi >> 8) & 0xFFu] ^
+        kCrc[1][(hi >> 16) & 0xFFu] ^ kCrc[0][hi >> 24];
+  }
+  for (; size > 0; --size, ++p) c = kCrc[0][(c ^ *p) & 0xFFu] ^ (c >> 8);
   return c ^ 0xFFFFFFFFu;
 }
 
@@ -214,6 +230,7 @@ std::int64_t now_ns() {
 }
 
 constexpr std::int64_t kSyncIntervalNs = 1'000'000'000;
+constexpr std::size_t kPendingLimit = 1u << 20;
 
 }  // namespace
 
@@ -248,15 +265,45 @@ std::unique_ptr<Journal> Journal::open_for_append(const std::filesystem::path& p
   j->fd_ = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
   if (j->fd_ < 0) throw IoError(path.string() + ": cannot open the journal: " + errno_text());
   j->load(true, &warnings, path.string());
-  if (j->header_.job_sha256 != expected.job_sha256)
-    throw UsageError(path.string() + " belongs to another job (job sha256 " +
-                     j->header_.job_sha256.substr(0, 12) + "..., this job " +
-                     expected.job_sha256.substr(0, 12) +
-                     "...): use --fresh to discard it, or -o for another output");
-  if (j->header_.plan_fingerprint != expected.plan_fingerprint)
-    throw UsageError(path.string() +
-                     " was written for another plan (another --shard or engine version): "
-                     "use --fresh to discard it, or -o for another output");
+  if (j->header_.job_sha256 != expected.job_sha256 ||
+      j->header_.plan_fingerprint != expected.plan_fingerprint) {
+    // The job was edited (a range extended, a value added, units respelled) or re-sharded.
+    // Records are keyed by the physical case id, so they stay valid: carry them over, byte for
+    // byte, behind this job's header (atomically: temporary file, fsync, rename), and resume.
+    const std::size_t reused = j->index_.size();
+    const auto tmp = std::filesystem::path(path.string() + ".tmp-" + std::to_string(::getpid()));
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw IoError(tmp.string() + ": cannot create the journal: " + errno_text());
+    try {
+      write_fully(fd, encode_header(expected), tmp);
+      std::string chunk;
+      for (std::uint64_t at = j->begin_; at < j->end_;) {
+        const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(j->end_ - at, 1u << 20));
+        chunk.resize(n);
+        if (!read_fully(j->fd_, chunk.data(), n, at))
+          throw IoError(path.string() + ": cannot read the journal: " + errno_text());
+        write_fully(fd, chunk, tmp);
+        at += n;
+      }
+      if (::fsync(fd) != 0) throw IoError(tmp.string() + ": cannot sync the journal: " + errno_text());
+    } catch (...) {
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw;
+    }
+    ::close(fd);
+    if (::rename(tmp.c_str(), path.c_str()) != 0) {
+      ::unlink(tmp.c_str());
+      throw IoError(path.string() + ": cannot replace the journal: " + errno_text());
+    }
+    ::close(j->fd_);
+    j->fd_ = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+    if (j->fd_ < 0) throw IoError(path.string() + ": cannot open the journal: " + errno_text());
+    j->index_.clear();
+    j->load(true, &warnings, path.string());
+    warnings << "guideway: " << path.string() << ": the job changed since this journal was started; "
+             << reused << " finished cases are reused by case id\n";
+  }
   if (::lseek(j->fd_, static_cast<off_t>(j->end_), SEEK_SET) < 0)
     throw IoError(path.string() + ": cannot seek in the journal: " + errno_text());
   j->last_sync_ns_ = now_ns();
@@ -276,7 +323,13 @@ std::unique_ptr<Journal> Journal::open_read(const std::filesystem::path& path) {
 Journal::~Journal() {
   stop_flusher();
   if (fd_ >= 0) {
-    if (writable_) ::fsync(fd_);
+    if (writable_) {
+      try {
+        write_pending_locked();
+      } catch (const IoError&) {
+      }
+      ::fsync(fd_);
+    }
     ::close(fd_);
   }
 }
@@ -359,31 +412,58 @@ const Journal::Entry* Journal::find(const std::string& case_id) const {
   return it == index_.end() ? nullptr : &it->second;
 }
 
-void Journal::append(const CaseRecord& record) {
+std::string Journal::encode(const CaseRecord& record) {
   const std::string payload = encode_payload(record);
   Encoder e;
   e.u32(static_cast<std::uint32_t>(payload.size()));
   e.u32(crc32(payload.data(), payload.size()));
   e.buf += payload;
+  return std::move(e.buf);
+}
+
+void Journal::append(const CaseRecord& record) {
+  append_encoded(encode(record), record.case_id, record.status);
+}
+
+void Journal::append_encoded(const std::string& bytes, const std::string& case_id, CaseStatus status) {
   std::lock_guard lock(mutex_);
   if (!writable_) throw IoError(path_.string() + ": journal opened read-only");
-  write_fully(fd_, e.buf, path_);
-  index_[record.case_id] = Entry{record.status, end_};
-  end_ += e.buf.size();
+  // Records are gathered and written (and fdatasync'ed) together about once a second, or per
+  // MiB: at most ~1 s of results is at risk, and a 100,000-case sweep makes ~10 writes, not
+  // 100,000.
+  pending_ += bytes;
+  index_[case_id] = Entry{status, end_};
+  end_ += bytes.size();
   ++records_;
   dirty_ = true;
   const std::int64_t t = now_ns();
-  if (t - last_sync_ns_ >= kSyncIntervalNs) {
-    if (::fdatasync(fd_) != 0) throw IoError(path_.string() + ": fsync failed: " + errno_text());
-    last_sync_ns_ = t;
-    dirty_ = false;
+  if (t - last_sync_ns_ >= kSyncIntervalNs || pending_.size() >= kPendingLimit) {
+    write_pending_locked();
+    if (t - last_sync_ns_ >= kSyncIntervalNs) {
+      if (::fdatasync(fd_) != 0) throw IoError(path_.string() + ": fsync failed: " + errno_text());
+      last_sync_ns_ = t;
+      dirty_ = false;
+    }
   }
+}
+
+void Journal::write_pending_locked() const {
+  if (pending_.empty()) return;
+  write_fully(fd_, pending_, path_);
+  pending_.clear();
+}
+
+void Journal::flush_pending() const {
+  std::lock_guard lock(mutex_);
+  write_pending_locked();
 }
 
 void Journal::sync() {
   std::lock_guard lock(mutex_);
-  if (fd_ >= 0 && writable_ && ::fsync(fd_) != 0)
-    throw IoError(path_.string() + ": fsync failed: " + errno_text());
+  if (fd_ >= 0 && writable_) {
+    write_pending_locked();
+    if (::fsync(fd_) != 0) throw IoError(path_.string() + ": fsync failed: " + errno_text());
+  }
   dirty_ = false;
   last_sync_ns_ = now_ns();
 }
@@ -394,6 +474,11 @@ void Journal::start_flusher() {
     while (!stopping_) {
       wake_.wait_for(lock, std::chrono::milliseconds(250));
       if (dirty_ && now_ns() - last_sync_ns_ >= kSyncIntervalNs) {
+        try {
+          write_pending_locked();
+        } catch (const IoError&) {
+          continue;  // the writer's next append or sync reports it
+        }
         ::fdatasync(fd_);
         dirty_ = false;
         last_sync_ns_ = now_ns();
@@ -413,6 +498,7 @@ void Journal::stop_flusher() {
 }
 
 CaseRecord Journal::read_at(std::uint64_t offset) const {
+  flush_pending();
   unsigned char prefix[8];
   if (!read_fully(fd_, prefix, 8, offset))
     throw IoError(path_.string() + ": cannot read journal record at byte " + std::to_string(offset));
@@ -448,10 +534,86 @@ void walk(int fd, std::uint64_t begin, std::uint64_t end, const std::filesystem:
 }  // namespace
 
 void Journal::for_each_record(const std::function<void(const CaseRecord&)>& visit) const {
+  flush_pending();
   walk(fd_, begin_, end_, path_, [&](const CaseRecord& r, std::uint64_t) { visit(r); });
 }
 
+namespace {
+// Reads a u32-counted series without allocating; returns the position after it (nullptr if the
+// bytes are malformed).
+const unsigned char* walk_series(
+    const unsigned char* p, const unsigned char* end,
+    const std::function<void(std::string_view, std::size_t, const unsigned char*)>* visit) {
+  Decoder d(p, static_cast<std::size_t>(end - p));
+  const std::uint32_t n = d.u32();
+  for (std::uint32_t i = 0; i < n && d.ok; ++i) {
+    const std::uint32_t len = d.u32();
+    if (!d.need(len)) break;
+    const std::string_view name(reinterpret_cast<const char*>(d.p), len);
+    d.p += len;
+    const std::uint32_t count = d.u32();
+    if (!d.need(static_cast<std::size_t>(count) * 8)) break;
+    if (visit != nullptr) (*visit)(name, count, d.p);
+    d.p += static_cast<std::size_t>(count) * 8;
+  }
+  return d.ok ? d.p : nullptr;
+}
+
+std::string_view view_str(Decoder& d) {
+  const std::uint32_t n = d.u32();
+  if (!d.need(n)) return {};
+  const std::string_view s(reinterpret_cast<const char*>(d.p), n);
+  d.p += n;
+  return s;
+}
+}  // namespace
+
+void Journal::RecordView::for_each_output(
+    const std::function<void(std::string_view, std::size_t, const unsigned char*)>& visit) const {
+  walk_series(outputs, end, &visit);
+}
+
+void Journal::RecordView::for_each_history(
+    const std::function<void(std::string_view, std::size_t, const unsigned char*)>& visit) const {
+  walk_series(histories, end, &visit);
+}
+
+void Journal::for_each_latest_view(const std::function<void(const RecordView&)>& visit) const {
+  flush_pending();
+  WindowReader reader(fd_, end_);
+  for (std::uint64_t offset = begin_; offset < end_;) {
+    const char* prefix = reader.get(offset, 8);
+    if (prefix == nullptr) break;
+    Decoder pd(prefix, 8);
+    const std::uint32_t len = pd.u32();
+    const std::uint32_t crc = pd.u32();
+    const char* payload = reader.get(offset + 8, len);
+    auto corrupt = [&] {
+      return IoError(path_.string() + ": corrupt journal record at byte " + std::to_string(offset));
+    };
+    if (payload == nullptr || crc32(payload, len) != crc) throw corrupt();
+    Decoder d(payload, len);
+    RecordView v;
+    if (d.u8() != kKindCase) throw corrupt();
+    v.case_id = view_str(d);
+    const std::uint8_t status = d.u8();
+    if (status != 1 && status != 2) throw corrupt();
+    v.status = static_cast<CaseStatus>(status);
+    v.solver_used = view_str(d);
+    v.error = view_str(d);
+    v.end = d.end;
+    v.outputs = d.p;
+    v.histories = d.ok ? walk_series(v.outputs, v.end, nullptr) : nullptr;
+    if (!d.ok || v.histories == nullptr || walk_series(v.histories, v.end, nullptr) != v.end)
+      throw corrupt();
+    const auto it = index_.find(v.case_id);
+    if (it != index_.end() && it->second.offset == offset) visit(v);
+    offset += 8 + len;
+  }
+}
+
 void Journal::for_each_latest(const std::function<void(const CaseRecord&)>& visit) const {
+  flush_pending();
   walk(fd_, begin_, end_, path_, [&](const CaseRecord& r, std::uint64_t offset) {
     const Entry* e = find(r.case_id);
     if (e != nullptr && e->offset == offset) visit(r);

@@ -2,6 +2,8 @@
 // journal each result as it completes, assemble the cube in plan order.
 #include "guideway/sweep.h"
 
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_pipeline.h>
 #include <oneapi/tbb/task_arena.h>
 #include <unistd.h>
@@ -10,11 +12,13 @@
 #include <cinttypes>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <unordered_set>
 
 #include "guideway/cube.h"
 #include "guideway/errors.h"
+#include "guideway/hdf5.h"
 #include "guideway/job.h"
 #include "guideway/journal.h"
 #include "guideway/progress.h"
@@ -55,8 +59,13 @@ Plan make_plan(const Job& job, Shard shard) {
   Plan plan;
   plan.shard = shard;
   const std::size_t n = job.case_count();
-  plan.ids.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) plan.ids.push_back(job.case_id(i));
+  plan.ids.resize(n);
+  // Case ids are independent hashes: computed on the calling arena's threads (`run -j N` plans
+  // in its arena of N), each into its own slot, so the plan is the same for any thread count.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) plan.ids[i] = job.case_id(i);
+                    });
   return plan;
 }
 
@@ -139,6 +148,7 @@ void remove_stale_temporaries(const std::filesystem::path& output) {
 struct Computed {
   std::size_t flat = 0;
   CaseRecord record;
+  std::string encoded;  // the journal bytes of `record`
 };
 
 CaseRecord record_of(const std::string& id, CaseResult&& r) {
@@ -157,6 +167,23 @@ CaseRecord record_of(const std::string& id, CaseResult&& r) {
 
 }  // namespace
 
+namespace {
+// A cube already assembled from exactly this journal for exactly this job text (so nothing to
+// do on a resume of a finished run). Anything unreadable or different means: rebuild it.
+bool cube_is_current(const Job& job, const Journal& journal, const std::filesystem::path& output) {
+  std::error_code ec;
+  if (!std::filesystem::exists(output, ec)) return false;
+  try {
+    const h5::Node file = h5::open_file_read(output);
+    return file.has_attr("job_sha256") && file.attr_string("job_sha256") == job.sha256 &&
+           file.has_attr("journal_end") &&
+           file.attr_string("journal_end") == std::to_string(journal.end_offset());
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
 SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFunction& run) {
   std::ostream& log = options.log != nullptr ? *options.log : std::cerr;
   if (options.jobs < 1) throw UsageError("-j: expected at least 1 worker, got " + std::to_string(options.jobs));
@@ -171,7 +198,9 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
     std::filesystem::remove(output, ec);
   }
 
-  const Plan plan = make_plan(job, options.shard);
+  tbb::task_arena arena(options.jobs);
+  Plan plan;
+  arena.execute([&] { plan = make_plan(job, options.shard); });
   JournalHeader header;
   header.job_sha256 = job.sha256;
   header.plan_fingerprint = plan_fingerprint(plan);
@@ -203,11 +232,19 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
   }
   Progress progress(log, options.progress && !options.quiet, summary.planned, finished);
 
+  // The cube is filled as results arrive (after the records of earlier runs), so a finished run
+  // writes it without a second pass over the journal. Nothing to do and a current cube: keep it.
+  const bool keep_cube = todo.empty() && cube_is_current(job, *journal, output);
+  std::optional<CubeBuilder> builder;
+  if (!keep_cube) {
+    builder.emplace(job, plan, options.catalogue);
+    if (journal->record_count() > 0) builder->add_journal(*journal);
+  }
+
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t next = 0;
   double journal_seconds = 0;
   auto stopping = [&] { return options.stop != nullptr && options.stop->load(); };
-  tbb::task_arena arena(options.jobs);
   arena.execute([&] {
     tbb::parallel_pipeline(
         static_cast<std::size_t>(options.jobs) * 4,
@@ -238,13 +275,15 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
                     r.error = "unknown exception";
                   }
                   c.record = record_of(plan.ids[flat], std::move(r));
+                  c.encoded = Journal::encode(c.record);  // in parallel; the writer only appends
                   return c;
                 }) &
             // The one writer: appends in completion order; the cube is assembled in plan order.
             tbb::make_filter<Computed, void>(
                 tbb::filter_mode::serial_out_of_order, [&](const Computed& c) {
                   const auto w0 = std::chrono::steady_clock::now();
-                  journal->append(c.record);
+                  journal->append_encoded(c.encoded, c.record.case_id, c.record.status);
+                  builder->add(c.record);
                   journal_seconds +=
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
                   ++finished;
@@ -259,9 +298,9 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
   journal->sync();
   summary.interrupted = next < todo.size();
 
-  if (!summary.interrupted) {
+  if (!summary.interrupted && builder) {
     const auto c0 = std::chrono::steady_clock::now();
-    write_cube(assemble_cube(job, plan, *journal, options.catalogue), output);
+    write_cube(builder->finish(*journal), output);
     summary.cube_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   }
   // Counts over cells (a duplicated id fills several cells).
@@ -287,9 +326,8 @@ std::size_t count_finished(const Job& job, const std::filesystem::path& output) 
     auto journal = Journal::open_read(jp);
     if (journal->header().job_sha256 != job.sha256) return 0;
     std::size_t n = 0;
-    const std::size_t cases = job.case_count();
-    for (std::size_t i = 0; i < cases; ++i)
-      if (journal->find(job.case_id(i)) != nullptr) ++n;
+    for (const std::string& id : make_plan(job).ids)
+      if (journal->find(id) != nullptr) ++n;
     return n;
   }
   if (std::filesystem::exists(output, ec)) {

@@ -51,6 +51,22 @@ TEST(Crc32, MatchesTheStandardCheckValue) {
   EXPECT_EQ(crc32(s.data(), s.size()), 0xCBF43926u);
   EXPECT_EQ(crc32(s.data() + 4, 5, crc32(s.data(), 4)), 0xCBF43926u);  // chained
   EXPECT_EQ(crc32("", 0), 0u);
+  // The 8-byte-at-a-time path agrees with the bit-by-bit definition for every length and split.
+  std::string data;
+  for (int i = 0; i < 300; ++i) data.push_back(static_cast<char>((i * 131 + 7) & 0xFF));
+  auto bitwise = [](const std::string& d) {
+    std::uint32_t c = 0xFFFFFFFFu;
+    for (unsigned char b : d) {
+      c ^= b;
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    }
+    return c ^ 0xFFFFFFFFu;
+  };
+  for (std::size_t n : {1u, 7u, 8u, 9u, 15u, 16u, 17u, 63u, 300u}) {
+    const std::string part = data.substr(0, n);
+    EXPECT_EQ(crc32(part.data(), part.size()), bitwise(part)) << n;
+    EXPECT_EQ(crc32(part.data() + n / 3, n - n / 3, crc32(part.data(), n / 3)), bitwise(part)) << n;
+  }
 }
 
 TEST(Journal, RoundTripsRecordsBitForBit) {
@@ -83,6 +99,25 @@ TEST(Journal, RoundTripsRecordsBitForBit) {
   std::vector<std::string> order;
   j->for_each_record([&](const CaseRecord& r) { order.push_back(r.case_id); });
   EXPECT_EQ(order, (std::vector<std::string>{"id-1", "id-2", "id-3"}));
+}
+
+// Appends are batched (at most ~1 s or 1 MiB pending): sync() and closing write them, and a
+// reader of the same Journal sees every appended record.
+TEST(Journal, BatchedAppendsReachTheFileOnSyncAndClose) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  std::ostringstream w;
+  auto j = Journal::open_for_append(path, header_of(), w);
+  const auto header_size = std::filesystem::file_size(path);
+  j->append(record("a", 1));
+  j->append(record("b", 2));
+  EXPECT_EQ(j->read_at(j->find("b")->offset).outputs.at("Ym")[0], 2.0);
+  j->sync();
+  EXPECT_GT(std::filesystem::file_size(path), header_size);
+  EXPECT_EQ(Journal::open_read(path)->record_count(), 2u);
+  j->append(record("c", 3));
+  j.reset();
+  EXPECT_EQ(Journal::open_read(path)->record_count(), 3u);
 }
 
 TEST(Journal, AppendingResumesAfterReopen) {
@@ -119,6 +154,7 @@ TEST(Journal, TornLastRecordIsTruncatedWithAWarning) {
     auto j = Journal::open_for_append(path, header_of(), w);
     j->append(record("a", 1));
     j->append(record("b", 2));
+    j->sync();  // records are written in batches; make these two reach the file
     after_two = std::filesystem::file_size(path);
     j->append(record("c", 3));
   }
@@ -160,6 +196,7 @@ TEST(Journal, CorruptionInTheMiddleIsAnIoError) {
   {
     auto j = Journal::open_for_append(path, header_of(), w);
     j->append(record("a", 1));
+    j->sync();  // records are written in batches; make this one reach the file
     first_end = std::filesystem::file_size(path);
     j->append(record("b", 2));
     j->append(record("c", 3));
@@ -177,18 +214,30 @@ TEST(Journal, CorruptionInTheMiddleIsAnIoError) {
   EXPECT_THROW(Journal::open_read(path), IoError);
 }
 
-TEST(Journal, RefusesAJournalOfAnotherJob) {
+// Issue 5: an edited job reuses every finished case. Records are keyed by the physical case id,
+// so a journal started by another version of the job is carried over behind the new header.
+TEST(Journal, CarriesTheRecordsOfAnEditedJobOver) {
   ScratchDir dir("journal");
   const auto path = dir / "out.h5.journal";
   std::ostringstream w;
-  { Journal::open_for_append(path, header_of(std::string(64, 'a')), w); }
-  try {
-    Journal::open_for_append(path, header_of(std::string(64, 'b')), w);
-    FAIL() << "expected a UsageError";
-  } catch (const UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("belongs to another job"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--fresh"), std::string::npos);
+  {
+    auto j = Journal::open_for_append(path, header_of(std::string(64, 'a')), w);
+    j->append(record("id-1", 1.5));
+    j->append(record("id-2", 2.5, CaseStatus::Failed));
   }
+  {
+    auto j = Journal::open_for_append(path, header_of(std::string(64, 'b')), w);
+    EXPECT_EQ(j->header().job_sha256, std::string(64, 'b'));
+    ASSERT_NE(j->find("id-1"), nullptr);
+    ASSERT_NE(j->find("id-2"), nullptr);
+    EXPECT_EQ(j->find("id-2")->status, CaseStatus::Failed);
+    EXPECT_EQ(j->read_at(j->find("id-1")->offset).outputs.at("Ym").at(0), 1.5);
+    j->append(record("id-3", 3.5));
+  }
+  EXPECT_NE(w.str().find("2 finished cases are reused by case id"), std::string::npos) << w.str();
+  auto j = Journal::open_read(path);
+  EXPECT_EQ(j->header().job_sha256, std::string(64, 'b'));
+  EXPECT_EQ(j->index().size(), 3u);
 }
 
 TEST(Journal, NotAJournalIsAnIoError) {

@@ -206,20 +206,32 @@ TEST(Sweep, ShardedRunsMergeIntoTheSingleRunCube) {
   expect_identical_files(dir / "all.h5", dir / "merged.h5");
 }
 
-TEST(Sweep, AnotherShardOnTheSameOutputIsRefused) {
+// Issue 5: an edited job (a range extended) reuses every finished case and computes only the
+// new ones; the cube equals a fresh run of the edited job.
+TEST(Sweep, AnEditedJobReusesFinishedCases) {
   ScratchDir dir("sweep");
-  const Job job = make_test_job(3);
   std::ostringstream log;
-  SweepOptions o = options_for(dir / "x.h5", 1, log);
-  o.shard = Shard{1, 2};
-  run_sweep(job, o, cheap_case);
-  o.shard = Shard{2, 2};
-  try {
-    run_sweep(job, o, cheap_case);
-    FAIL();
-  } catch (const UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("another plan"), std::string::npos) << e.what();
+  Job small = make_test_job(3);
+  Job extended = make_test_job(5);
+  extended.sha256 = std::string(64, 'e');
+  SweepOptions o = options_for(dir / "x.h5", 2, log);
+  EXPECT_EQ(run_sweep(small, o, cheap_case).computed, 9u);  // 3 Vc x 3 zip
+  const SweepSummary s = run_sweep(extended, o, cheap_case);
+  EXPECT_EQ(s.computed, 6u);  // only the 2 new Vc values x 3
+  EXPECT_EQ(s.done + s.failed, 15u);  // cheap_case fails one corner on purpose
+  SweepOptions fresh = options_for(dir / "fresh.h5", 2, log);
+  run_sweep(extended, fresh, cheap_case);
+  const Cube a = read_cube(dir / "x.h5"), b = read_cube(dir / "fresh.h5");
+  ASSERT_EQ(a.outputs.size(), b.outputs.size());
+  for (std::size_t v = 0; v < a.outputs.size(); ++v) {
+    ASSERT_EQ(a.outputs[v].data.size(), b.outputs[v].data.size());
+    for (std::size_t i = 0; i < a.outputs[v].data.size(); ++i) {
+      const double x = a.outputs[v].data[i], y = b.outputs[v].data[i];
+      EXPECT_TRUE((std::isnan(x) && std::isnan(y)) || x == y) << a.outputs[v].name << " " << i;
+    }
   }
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.case_id, b.case_id);
 }
 
 // An output directory that cannot be created: IoError (exit 3), nothing else touched.

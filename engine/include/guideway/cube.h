@@ -22,14 +22,15 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
+#include "guideway/journal.h"
 #include "guideway/study.h"
 
 namespace guideway {
 
 struct Job;
-class Journal;
 struct Plan;
 
 struct CubeCoordinate {
@@ -76,6 +77,36 @@ struct Cube {
   std::size_t cells() const { return status.size(); }
   std::vector<std::size_t> shape() const;
   std::size_t trailing_length(TrailingDim t) const;
+};
+
+// Builds a cube from finished records in any order: each record fills the cells of its case id
+// (latest record wins), trailing dimensions grow to the longest case. The runner adds the
+// journal's earlier records, then each result as the writer journals it, so a finished run
+// needs no second pass over the journal. Holds the cube (and only the cube) in memory.
+class CubeBuilder {
+ public:
+  CubeBuilder(const Job& job, const Plan& plan, const std::vector<OutputInfo>& catalogue);
+  void add(const CaseRecord& record);
+  void add(const Journal::RecordView& record);
+  void add_journal(const Journal& journal);  // the latest record of every id, in file order
+  Cube finish(const Journal& journal);       // adds the provenance attributes; once
+
+ private:
+  template <class Outputs, class Histories>
+  void fill(std::string_view case_id, CaseStatus status, std::string_view solver_used,
+            std::string_view error, Outputs&& outputs, Histories&& histories);
+  void grow(TrailingDim t, std::size_t needed);
+  void restride(CubeVariable& v, std::size_t old_t, std::size_t new_t);
+  CubeVariable& history(std::string_view name);
+
+  const Job* job_;
+  const Plan* plan_;
+  Cube cube_;
+  std::size_t cells_ = 0;
+  std::unordered_map<std::string, std::size_t, StringKeyHash, std::equal_to<>> output_index_;
+  std::unordered_map<std::string, std::size_t, StringKeyHash, std::equal_to<>> first_cell_;
+  std::vector<std::size_t> next_cell_;
+  std::map<std::string, CubeVariable, std::less<>> histories_;  // sorted by name
 };
 
 // Assembles the cube of `plan` from the journal, in plan order. Cells outside the plan's shard,

@@ -30,6 +30,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <unordered_map>
 #include <vector>
@@ -59,6 +60,12 @@ struct JournalHeader {
   std::uint64_t planned_cases = 0;
 };
 
+// Hash for std::string keys that also looks up std::string_view without a temporary.
+struct StringKeyHash {
+  using is_transparent = void;
+  std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+};
+
 class Journal {
  public:
   struct Entry {
@@ -66,9 +73,10 @@ class Journal {
     std::uint64_t offset = 0;  // of the record's length prefix
   };
 
-  // Opens `path` for appending, creating it with `expected` as header when absent. An existing
-  // journal of another job or plan is a UsageError (use --fresh); a torn tail is truncated with a
-  // warning on `warnings`; damage in the middle is an IoError.
+  // Opens `path` for appending, creating it with `expected` as header when absent. A journal of
+  // another version of the job (or another plan) keeps its records - they are keyed by the
+  // physical case id - and is rewritten behind `expected` (atomically), with a note on
+  // `warnings`; a torn tail is truncated with a warning; damage in the middle is an IoError.
   static std::unique_ptr<Journal> open_for_append(const std::filesystem::path& path,
                                                   const JournalHeader& expected,
                                                   std::ostream& warnings);
@@ -84,11 +92,21 @@ class Journal {
   // Latest entry of a case id, or nullptr.
   const Entry* find(const std::string& case_id) const;
   std::size_t record_count() const { return records_; }
-  const std::unordered_map<std::string, Entry>& index() const { return index_; }
+  using Index = std::unordered_map<std::string, Entry, StringKeyHash, std::equal_to<>>;
+  const Index& index() const { return index_; }
+  // Offset after the last valid record: with the job hash, identifies the journal a cube was
+  // assembled from (the cube records it as `journal_end`).
+  std::uint64_t end_offset() const { return end_; }
 
-  // Appends one record (thread-safe; one writer in practice). Fsyncs when the last fsync is more
-  // than ~1 s old; a background thread fsyncs a pending tail within ~1 s too.
+  // Appends one record (thread-safe; one writer in practice). Records are written and
+  // fdatasync'ed together when the last sync is more than ~1 s old (or a MiB is pending); a
+  // background thread writes and syncs a pending tail within ~1 s too, so at most about a second
+  // of results is at risk.
   void append(const CaseRecord& record);
+  // The same in two halves, so workers can encode in parallel and the one writer only appends:
+  // encode() gives the record's bytes (length, CRC, payload); append_encoded() stores them.
+  static std::string encode(const CaseRecord& record);
+  void append_encoded(const std::string& bytes, const std::string& case_id, CaseStatus status);
   void sync();  // fsync now
 
   CaseRecord read_at(std::uint64_t offset) const;
@@ -97,11 +115,28 @@ class Journal {
   // Only the latest record of each id, in file order.
   void for_each_latest(const std::function<void(const CaseRecord&)>& visit) const;
 
+  // A record read in place, without allocating: the strings view the read buffer and the
+  // series are walked on demand. Valid only during the visit. (Cube assembly reads every record
+  // of a large sweep this way.)
+  struct RecordView {
+    std::string_view case_id, solver_used, error;
+    CaseStatus status = CaseStatus::Pending;
+    // visit(name, count, bytes): `count` little-endian doubles starting at `bytes`.
+    void for_each_output(const std::function<void(std::string_view, std::size_t, const unsigned char*)>& visit) const;
+    void for_each_history(const std::function<void(std::string_view, std::size_t, const unsigned char*)>& visit) const;
+    const unsigned char* outputs = nullptr;    // start of the outputs series
+    const unsigned char* histories = nullptr;  // start of the histories series
+    const unsigned char* end = nullptr;
+  };
+  void for_each_latest_view(const std::function<void(const RecordView&)>& visit) const;
+
  private:
   Journal() = default;
   void load(bool writable, std::ostream* warnings, const std::string& label);
   void start_flusher();
   void stop_flusher();
+  void write_pending_locked() const;  // appends pending_ to the file (mutex_ held)
+  void flush_pending() const;         // the same, taking mutex_ (readers see every record)
 
   std::filesystem::path path_;
   int fd_ = -1;
@@ -110,9 +145,10 @@ class Journal {
   std::uint64_t begin_ = 0;  // offset of the first record
   std::uint64_t end_ = 0;  // offset after the last valid record
   std::size_t records_ = 0;
-  std::unordered_map<std::string, Entry> index_;
+  Index index_;
 
-  std::mutex mutex_;
+  mutable std::string pending_;  // appended records not yet written
+  mutable std::mutex mutex_;
   std::condition_variable wake_;
   bool dirty_ = false;
   bool stopping_ = false;

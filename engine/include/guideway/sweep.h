@@ -43,8 +43,8 @@ struct Plan {
 };
 
 Plan make_plan(const Job& job, Shard shard = {});
-// Fingerprint of the planned ids and the shard (FNV-1a 64-bit, hex): a journal written for
-// another plan is refused.
+// Fingerprint of the planned ids and the shard (FNV-1a 64-bit, hex), recorded in the journal
+// header; a journal of another plan has its records carried over by case id.
 std::string plan_fingerprint(const Plan& plan);
 // results/<name>.h5, or results/<name>.part-I-of-N.h5 for a shard.
 std::filesystem::path default_output(const Job& job, Shard shard = {});
