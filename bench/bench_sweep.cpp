@@ -74,19 +74,22 @@ void run_bench(benchmark::State& state, const CaseFunction& fn, const char* tag,
   o.quiet = true;
   o.log = &log;
   o.catalogue = outputs_for(job.study);
-  double total = 0, journal = 0, cube = 0;
+  double total = 0, journal = 0, encode = 0, cube = 0;
   std::size_t cases = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const SweepSummary s = run_sweep(job, o, fn);
     total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     journal += s.journal_seconds;  // appends and cube filling, in the writer
+    encode += s.encode_seconds;    // encoding records, in the workers
     cube += s.cube_seconds;        // writing the cube file
     cases += s.computed;
   }
   // Whole runs: planning (case ids), computing, journal, cube.
   state.counters["cases_per_s"] = benchmark::Counter(static_cast<double>(cases) / total);
-  state.counters["storage_frac"] = (journal + cube) / total;
+  // Storage as a share of all the CPU time the run had (wall time x workers): encoding, appending
+  // and filling the cube, and writing it.
+  state.counters["storage_frac"] = (journal + encode + cube) / (total * static_cast<double>(o.jobs));
   state.counters["us_per_case"] = 1e6 * total / static_cast<double>(cases);
   std::filesystem::remove_all(dir);
 }

@@ -65,15 +65,19 @@ constexpr std::uint32_t kVersion = 1;
 constexpr std::uint8_t kKindCase = 1;
 constexpr std::uint32_t kMaxPayload = 1u << 30;
 
+// Little-endian on every platform; the bytes of a value are assembled in a small array and
+// appended at once.
 struct Encoder {
   std::string buf;
   void u8(std::uint8_t v) { buf.push_back(static_cast<char>(v)); }
-  void u32(std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) buf.push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
+  template <class U>
+  void le(U v) {
+    char bytes[sizeof(U)];
+    for (std::size_t i = 0; i < sizeof(U); ++i) bytes[i] = static_cast<char>((v >> (8 * i)) & 0xFFu);
+    buf.append(bytes, sizeof(U));
   }
-  void u64(std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) buf.push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
-  }
+  void u32(std::uint32_t v) { le(v); }
+  void u64(std::uint64_t v) { le(v); }
   void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
   void str(const std::string& s) {
     u32(static_cast<std::uint32_t>(s.size()));
@@ -84,7 +88,13 @@ struct Encoder {
     for (const auto& [name, values] : m) {
       str(name);
       u32(static_cast<std::uint32_t>(values.size()));
-      for (double v : values) f64(v);
+      const std::size_t at = buf.size();
+      buf.resize(at + 8 * values.size());
+      char* out = buf.data() + at;
+      for (double v : values) {
+        const auto u = std::bit_cast<std::uint64_t>(v);
+        for (int i = 0; i < 8; ++i) *out++ = static_cast<char>((u >> (8 * i)) & 0xFFu);
+      }
     }
   }
 };
@@ -137,6 +147,7 @@ struct Decoder {
 
 std::string encode_payload(const CaseRecord& r) {
   Encoder e;
+  e.buf.reserve(1024);
   e.u8(kKindCase);
   e.str(r.case_id);
   e.u8(static_cast<std::uint8_t>(r.status));

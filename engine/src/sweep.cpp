@@ -8,6 +8,7 @@
 #include <oneapi/tbb/task_arena.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
@@ -244,6 +245,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t next = 0;
   double journal_seconds = 0;
+  std::atomic<std::int64_t> encode_ns{0};
   auto stopping = [&] { return options.stop != nullptr && options.stop->load(); };
   arena.execute([&] {
     tbb::parallel_pipeline(
@@ -275,7 +277,11 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
                     r.error = "unknown exception";
                   }
                   c.record = record_of(plan.ids[flat], std::move(r));
+                  const auto e0 = std::chrono::steady_clock::now();
                   c.encoded = Journal::encode(c.record);  // in parallel; the writer only appends
+                  encode_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                   std::chrono::steady_clock::now() - e0)
+                                   .count();
                   return c;
                 }) &
             // The one writer: appends in completion order; the cube is assembled in plan order.
@@ -294,6 +300,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
   });
   summary.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.journal_seconds = journal_seconds;
+  summary.encode_seconds = 1e-9 * static_cast<double>(encode_ns.load());
   progress.finish();
   journal->sync();
   summary.interrupted = next < todo.size();

@@ -70,8 +70,9 @@ struct SweepSummary {
   std::size_t computed = 0;  // cases computed by this run
   bool interrupted = false;
   double run_seconds = 0;      // computing (wall)
-  double journal_seconds = 0;  // appending to the journal (writer thread)
-  double cube_seconds = 0;     // assembling and writing the cube
+  double journal_seconds = 0;  // writer thread: journal appends and filling the cube
+  double encode_seconds = 0;   // workers: encoding records for the journal (summed over threads)
+  double cube_seconds = 0;     // writing the cube file
   int exit_code() const;       // 0, 1 (some failed) or 130 (interrupted)
   std::string line() const;    // "guideway run: 1200 done, 3 failed, 0 pending ... -> OUT"
 };
