@@ -55,6 +55,24 @@ sweep:
       Vc: {linspace: [0.05, 2.5, 1000]}
 )";
 
+// 100 x 1000 = 100,000 cases of issue 2's reference configuration (k = 3, 3 modes, La 0.5,
+// Lp 0.3, 6 harmonics), over span damping and Vc.
+const char* kJob100kReference = R"(guideway: 1
+name: bench-sweep-100k-k3
+study: response
+solver: partial
+fixed:
+  k: 3
+  La: 0.5
+  Lp: 0.3
+  Omega: 1.7
+  M: 0.2
+sweep:
+  - grid:
+      xi_m: {linspace: [0, 0.1, 100]}
+      Vc: {linspace: [0.05, 2.5, 1000]}
+)";
+
 std::filesystem::path scratch(const char* tag) {
   auto dir = std::filesystem::temp_directory_path() /
              ("guideway-bench-" + std::string(tag) + "-" + std::to_string(::getpid()));
@@ -95,6 +113,9 @@ void run_bench(benchmark::State& state, const CaseFunction& fn, const char* tag,
 }
 
 void BM_Sweep100k(benchmark::State& state) { run_bench(state, run_case, "100k", kJob100k); }
+void BM_Sweep100kReference(benchmark::State& state) {
+  run_bench(state, run_case, "100k-k3", kJob100kReference);
+}
 
 // A second run of a finished 100,000-case sweep: plan, read the journal, nothing to do.
 void BM_SweepResume100k(benchmark::State& state) {
@@ -132,6 +153,7 @@ void BM_SweepOverhead(benchmark::State& state) { run_bench(state, trivial_case, 
 }  // namespace
 
 BENCHMARK(BM_Sweep100k)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_Sweep100kReference)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_SweepResume100k)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_SweepPartial)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SweepOverhead)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -336,7 +336,7 @@ Journal::~Journal() {
   if (fd_ >= 0) {
     if (writable_) {
       try {
-        write_pending_locked();
+        write_pending(false);
       } catch (const IoError&) {
       }
       ::fsync(fd_);
@@ -439,42 +439,44 @@ void Journal::append(const CaseRecord& record) {
 void Journal::append_encoded(const std::string& bytes, const std::string& case_id, CaseStatus status) {
   std::lock_guard lock(mutex_);
   if (!writable_) throw IoError(path_.string() + ": journal opened read-only");
-  // Records are gathered and written (and fdatasync'ed) together about once a second, or per
-  // MiB: at most ~1 s of results is at risk, and a 100,000-case sweep makes ~10 writes, not
-  // 100,000.
+  if (!io_error_.empty()) throw IoError(io_error_);
+  // Records are gathered here and written (and fdatasync'ed) by the flusher thread about once a
+  // second, or per MiB: at most ~1 s of results is at risk, a 100,000-case sweep makes a few
+  // dozen writes, and the writer never waits for the disk.
   pending_ += bytes;
   index_[case_id] = Entry{status, end_};
   end_ += bytes.size();
   ++records_;
   dirty_ = true;
-  const std::int64_t t = now_ns();
-  if (t - last_sync_ns_ >= kSyncIntervalNs || pending_.size() >= kPendingLimit) {
-    write_pending_locked();
-    if (t - last_sync_ns_ >= kSyncIntervalNs) {
-      if (::fdatasync(fd_) != 0) throw IoError(path_.string() + ": fsync failed: " + errno_text());
-      last_sync_ns_ = t;
-      dirty_ = false;
-    }
-  }
+  if (pending_.size() >= kPendingLimit) wake_.notify_one();
 }
 
-void Journal::write_pending_locked() const {
-  if (pending_.empty()) return;
-  write_fully(fd_, pending_, path_);
-  pending_.clear();
+// Takes io_mutex_ before mutex_ (every path that writes does), so chunks reach the file in the
+// order they were appended.
+void Journal::write_pending(bool sync_data) const {
+  std::lock_guard io(io_mutex_);
+  std::string chunk;
+  {
+    std::lock_guard lock(mutex_);
+    chunk.swap(pending_);
+  }
+  if (!chunk.empty()) write_fully(fd_, chunk, path_);
+  if (sync_data && ::fdatasync(fd_) != 0)
+    throw IoError(path_.string() + ": fsync failed: " + errno_text());
 }
 
 void Journal::flush_pending() const {
-  std::lock_guard lock(mutex_);
-  write_pending_locked();
+  if (writable_) write_pending(false);
 }
 
 void Journal::sync() {
-  std::lock_guard lock(mutex_);
-  if (fd_ >= 0 && writable_) {
-    write_pending_locked();
-    if (::fsync(fd_) != 0) throw IoError(path_.string() + ": fsync failed: " + errno_text());
+  if (fd_ < 0 || !writable_) return;
+  {
+    std::lock_guard lock(mutex_);
+    if (!io_error_.empty()) throw IoError(io_error_);
   }
+  write_pending(true);
+  std::lock_guard lock(mutex_);
   dirty_ = false;
   last_sync_ns_ = now_ns();
 }
@@ -484,15 +486,19 @@ void Journal::start_flusher() {
     std::unique_lock lock(mutex_);
     while (!stopping_) {
       wake_.wait_for(lock, std::chrono::milliseconds(250));
-      if (dirty_ && now_ns() - last_sync_ns_ >= kSyncIntervalNs) {
-        try {
-          write_pending_locked();
-        } catch (const IoError&) {
-          continue;  // the writer's next append or sync reports it
+      const bool due = dirty_ && now_ns() - last_sync_ns_ >= kSyncIntervalNs;
+      if (!due && pending_.size() < kPendingLimit) continue;
+      lock.unlock();
+      try {
+        write_pending(due);
+        lock.lock();
+        if (due) {
+          dirty_ = false;
+          last_sync_ns_ = now_ns();
         }
-        ::fdatasync(fd_);
-        dirty_ = false;
-        last_sync_ns_ = now_ns();
+      } catch (const IoError& e) {
+        lock.lock();
+        io_error_ = e.what();  // the writer's next append or sync reports it
       }
     }
   });
@@ -589,6 +595,31 @@ void Journal::RecordView::for_each_history(
   walk_series(histories, end, &visit);
 }
 
+namespace {
+// Parses a payload in place; false when malformed.
+bool parse_view(const char* payload, std::size_t len, Journal::RecordView& v) {
+  Decoder d(payload, len);
+  if (d.u8() != kKindCase) return false;
+  v.case_id = view_str(d);
+  const std::uint8_t status = d.u8();
+  if (status != 1 && status != 2) return false;
+  v.status = static_cast<CaseStatus>(status);
+  v.solver_used = view_str(d);
+  v.error = view_str(d);
+  v.end = d.end;
+  v.outputs = d.p;
+  v.histories = d.ok ? walk_series(v.outputs, v.end, nullptr) : nullptr;
+  return d.ok && v.histories != nullptr && walk_series(v.histories, v.end, nullptr) == v.end;
+}
+}  // namespace
+
+Journal::RecordView Journal::view_encoded(const std::string& bytes) {
+  RecordView v;
+  if (bytes.size() < 8 || !parse_view(bytes.data() + 8, bytes.size() - 8, v))
+    throw IoError("malformed journal record");
+  return v;
+}
+
 void Journal::for_each_latest_view(const std::function<void(const RecordView&)>& visit) const {
   flush_pending();
   WindowReader reader(fd_, end_);
@@ -599,24 +630,9 @@ void Journal::for_each_latest_view(const std::function<void(const RecordView&)>&
     const std::uint32_t len = pd.u32();
     const std::uint32_t crc = pd.u32();
     const char* payload = reader.get(offset + 8, len);
-    auto corrupt = [&] {
-      return IoError(path_.string() + ": corrupt journal record at byte " + std::to_string(offset));
-    };
-    if (payload == nullptr || crc32(payload, len) != crc) throw corrupt();
-    Decoder d(payload, len);
     RecordView v;
-    if (d.u8() != kKindCase) throw corrupt();
-    v.case_id = view_str(d);
-    const std::uint8_t status = d.u8();
-    if (status != 1 && status != 2) throw corrupt();
-    v.status = static_cast<CaseStatus>(status);
-    v.solver_used = view_str(d);
-    v.error = view_str(d);
-    v.end = d.end;
-    v.outputs = d.p;
-    v.histories = d.ok ? walk_series(v.outputs, v.end, nullptr) : nullptr;
-    if (!d.ok || v.histories == nullptr || walk_series(v.histories, v.end, nullptr) != v.end)
-      throw corrupt();
+    if (payload == nullptr || crc32(payload, len) != crc || !parse_view(payload, len, v))
+      throw IoError(path_.string() + ": corrupt journal record at byte " + std::to_string(offset));
     const auto it = index_.find(v.case_id);
     if (it != index_.end() && it->second.offset == offset) visit(v);
     offset += 8 + len;

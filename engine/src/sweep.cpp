@@ -146,10 +146,12 @@ void remove_stale_temporaries(const std::filesystem::path& output) {
   }
 }
 
+// What a worker hands the writer: the record already encoded. The result itself is freed by the
+// worker that made it (allocations stay on their thread; the writer reads the bytes in place).
 struct Computed {
   std::size_t flat = 0;
-  CaseRecord record;
-  std::string encoded;  // the journal bytes of `record`
+  std::string encoded;  // the journal bytes of the case's record
+  CaseStatus status = CaseStatus::Pending;
 };
 
 CaseRecord record_of(const std::string& id, CaseResult&& r) {
@@ -276,9 +278,10 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
                     r.status = CaseStatus::Failed;
                     r.error = "unknown exception";
                   }
-                  c.record = record_of(plan.ids[flat], std::move(r));
+                  const CaseRecord record = record_of(plan.ids[flat], std::move(r));
+                  c.status = record.status;
                   const auto e0 = std::chrono::steady_clock::now();
-                  c.encoded = Journal::encode(c.record);  // in parallel; the writer only appends
+                  c.encoded = Journal::encode(record);  // in parallel; the writer only appends
                   encode_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(
                                    std::chrono::steady_clock::now() - e0)
                                    .count();
@@ -288,13 +291,13 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
             tbb::make_filter<Computed, void>(
                 tbb::filter_mode::serial_out_of_order, [&](const Computed& c) {
                   const auto w0 = std::chrono::steady_clock::now();
-                  journal->append_encoded(c.encoded, c.record.case_id, c.record.status);
-                  builder->add(c.record);
+                  journal->append_encoded(c.encoded, plan.ids[c.flat], c.status);
+                  builder->add(Journal::view_encoded(c.encoded));
                   journal_seconds +=
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
                   ++finished;
                   ++summary.computed;
-                  if (c.record.status == CaseStatus::Failed) ++failed;
+                  if (c.status == CaseStatus::Failed) ++failed;
                   progress.update(finished, failed);
                 }));
   });

@@ -129,14 +129,17 @@ class Journal {
     const unsigned char* end = nullptr;
   };
   void for_each_latest_view(const std::function<void(const RecordView&)>& visit) const;
+  // A view of bytes made by encode() (valid while `bytes` lives); throws IoError if malformed.
+  static RecordView view_encoded(const std::string& bytes);
 
  private:
   Journal() = default;
   void load(bool writable, std::ostream* warnings, const std::string& label);
   void start_flusher();
   void stop_flusher();
-  void write_pending_locked() const;  // appends pending_ to the file (mutex_ held)
-  void flush_pending() const;         // the same, taking mutex_ (readers see every record)
+  // Appends pending_ to the file (and fdatasyncs when asked); takes io_mutex_, then mutex_.
+  void write_pending(bool sync_data) const;
+  void flush_pending() const;  // readers of a journal being written see every record
 
   std::filesystem::path path_;
   int fd_ = -1;
@@ -148,6 +151,8 @@ class Journal {
   Index index_;
 
   mutable std::string pending_;  // appended records not yet written
+  mutable std::mutex io_mutex_;  // serialises writes to the file, in append order
+  std::string io_error_;         // a write failure of the flusher, reported to the writer
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   bool dirty_ = false;
