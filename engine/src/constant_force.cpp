@@ -80,7 +80,8 @@ std::vector<double> harmonic_series(const std::vector<std::complex<double>>& c, 
 
 }  // namespace
 
-void PartialProblem::validate() const {
+void validate_passage(int k, int modes, double Vc, double La, double Lp, double xi_m, double camber,
+                      int harmonics, int steps_per_span) {
   auto bad = [](const std::string& field, const std::string& rule, double v) {
     throw std::invalid_argument(field + " must be " + rule + ", got " + std::to_string(v));
   };
@@ -93,6 +94,13 @@ void PartialProblem::validate() const {
   if (!std::isfinite(camber)) bad("camber", "finite", camber);
   if (harmonics < 0) bad("harmonics", ">= 1", harmonics);
   if (steps_per_span < 4) bad("steps_per_span", ">= 4", steps_per_span);
+}
+
+void PartialProblem::validate() const {
+  auto bad = [](const std::string& field, const std::string& rule, double v) {
+    throw std::invalid_argument(field + " must be " + rule + ", got " + std::to_string(v));
+  };
+  validate_passage(k, modes, Vc, La, Lp, xi_m, camber, harmonics, steps_per_span);
   if (Omega && (!(*Omega > 0) || !std::isfinite(*Omega))) bad("Omega", "> 0", *Omega);
   if (M && (!(*M >= 0) || !std::isfinite(*M))) bad("M", ">= 0", *M);
   vehicle.validate();

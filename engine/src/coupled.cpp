@@ -1,6 +1,8 @@
 // The fully coupled solver: coupled.h (seed Chapter 2, Appendix C; physics.md section 5).
 #include "guideway/coupled.h"
 
+#include "guideway/constant_force.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -359,15 +361,7 @@ void CoupledProblem::validate() const {
   auto bad = [](const std::string& field, const std::string& rule, double v) {
     throw std::invalid_argument(field + " must be " + rule + ", got " + std::to_string(v));
   };
-  if (k < 1) bad("k", ">= 1", k);
-  if (modes < 0) bad("modes", ">= 1", modes);
-  if (!(Vc > 0) || !std::isfinite(Vc)) bad("Vc", "> 0", Vc);
-  if (!(La >= 0) || !std::isfinite(La)) bad("La", ">= 0", La);
-  if (!(Lp >= 0) || !std::isfinite(Lp)) bad("Lp", ">= 0", Lp);
-  if (!(xi_m >= 0 && xi_m < 1)) bad("xi_m", "in [0, 1)", xi_m);
-  if (!std::isfinite(camber)) bad("camber", "finite", camber);
-  if (harmonics < 0) bad("harmonics", ">= 1", harmonics);
-  if (steps_per_span < 4) bad("steps_per_span", ">= 4", steps_per_span);
+  validate_passage(k, modes, Vc, La, Lp, xi_m, camber, harmonics, steps_per_span);
   if (!Omega) throw std::invalid_argument("Omega is required by the coupled solver (f*/f_v > 0)");
   if (!M) throw std::invalid_argument("M is required by the coupled solver ((m_v+m_u)/(rho a l_s) >= 0)");
   if (!(*Omega > 0) || !std::isfinite(*Omega)) bad("Omega", "> 0", *Omega);

@@ -127,7 +127,9 @@ PartialProblem response_problem(const ParamSet& p) {
 
 void put(CaseResult& r, const std::string& name, double v) { r.outputs[name] = {v}; }
 
-void put_partial(CaseResult& r, const PartialResult& s) {
+// The outputs both solvers produce under the same names (PartialResult and CoupledResult).
+template <class Result>
+void put_common(CaseResult& r, const Result& s) {
   put(r, "Ym", s.Ym);
   put(r, "Mtm", s.Mtm);
   r.outputs["Ym_span"] = s.Ym_span;
@@ -138,6 +140,10 @@ void put_partial(CaseResult& r, const PartialResult& s) {
   r.outputs["br"] = s.br;
   put(r, "Yof_max", s.Yof_max);
   put(r, "Yor_max", s.Yor_max);
+}
+
+void put_partial(CaseResult& r, const PartialResult& s) {
+  put_common(r, s);
   const std::size_t H = s.af.size();
   r.outputs["freq_ratio"] = s.has_vehicle ? s.freq_ratio : std::vector<double>(H, kNaN);
   r.outputs["rms_front"] = s.has_vehicle ? s.rms_front : std::vector<double>(H, kNaN);
@@ -193,14 +199,7 @@ CoupledProblem coupled_problem(const PartialProblem& q, const ParamSet& p) {
 }
 
 void put_coupled(CaseResult& r, const CoupledResult& s) {
-  put(r, "Ym", s.Ym);
-  put(r, "Mtm", s.Mtm);
-  r.outputs["Ym_span"] = s.Ym_span;
-  r.outputs["Mtm_span"] = s.Mtm_span;
-  r.outputs["af"] = s.af;
-  r.outputs["bf"] = s.bf;
-  r.outputs["ar"] = s.ar;
-  r.outputs["br"] = s.br;
+  put_common(r, s);
   r.outputs["freq_ratio"] = s.freq_ratio;
   r.outputs["rms_front"] = s.rms_front;
   r.outputs["rms_rear"] = s.rms_rear;
@@ -209,8 +208,6 @@ void put_coupled(CaseResult& r, const CoupledResult& s) {
   put(r, "peak_accel_front_g", s.peak_accel_front_g);
   put(r, "peak_accel_rear_g", s.peak_accel_rear_g);
   put(r, "force_variation", s.force_variation);
-  put(r, "Yof_max", s.Yof_max);
-  put(r, "Yor_max", s.Yor_max);
   put(r, "crossings", s.crossings);
 }
 

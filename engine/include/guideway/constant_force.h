@@ -66,6 +66,12 @@ struct PartialResult {
 };
 
 PartialResult solve_partial(const BeamModes& modes, const PartialProblem& problem);
+
+// Checks the guideway and passage fields that the partially and fully coupled problems share
+// (k, modes, Vc, La, Lp, xi_m, camber, harmonics, steps_per_span); throws std::invalid_argument
+// naming the field and the rule.
+void validate_passage(int k, int modes, double Vc, double La, double Lp, double xi_m, double camber,
+                      int harmonics, int steps_per_span);
 PartialResult solve_partial(const PartialProblem& problem);  // builds the modes
 
 }  // namespace guideway
