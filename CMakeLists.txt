@@ -27,17 +27,19 @@ add_library(guideway_warnings INTERFACE)
 target_compile_options(guideway_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion>)
 
-# Version and git commit are stamped into every output (provenance).
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GUIDEWAY_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GUIDEWAY_GIT_COMMIT)
-  set(GUIDEWAY_GIT_COMMIT "unknown")
-endif()
-configure_file(engine/src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
+# Version and git commit are stamped into every output (provenance): regenerated at every build.
+set(GUIDEWAY_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cpp)
+set(GUIDEWAY_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DINPUT=${CMAKE_SOURCE_DIR}/engine/src/version.cpp.in
+    -DOUTPUT=${GUIDEWAY_VERSION_SOURCE} -DPROJECT_VERSION=${PROJECT_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${GUIDEWAY_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
+add_custom_target(guideway_version
+  COMMAND ${CMAKE_COMMAND} ${GUIDEWAY_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${GUIDEWAY_VERSION_SOURCE}
+  COMMENT "Stamping the git commit")
 
 file(GLOB GUIDEWAY_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/src/*.cpp)
-add_library(guideway_core STATIC ${GUIDEWAY_CORE_SOURCES} ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_library(guideway_core STATIC ${GUIDEWAY_CORE_SOURCES} ${GUIDEWAY_VERSION_SOURCE})
+add_dependencies(guideway_core guideway_version)
 target_include_directories(guideway_core PUBLIC ${CMAKE_SOURCE_DIR}/engine/include)
 target_include_directories(guideway_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(guideway_core
