@@ -660,6 +660,21 @@ def run_main(main: Callable[[Optional[Sequence[str]]], int], argv=None) -> int:
         return 2
 
 
+def figure_main(make_parser, build, argv=None) -> int:
+    """The main of every plotting script: parse the arguments, build the figure and its plotted
+    data, save the figure (PNG, and SVG with --svg), write the data (--data-out)."""
+
+    def main(args_list: Optional[Sequence[str]]) -> int:
+        args = make_parser().parse_args(args_list)
+        fig, payload = build(args)
+        for path in save_figure(fig, args.out, args.svg, args.dpi):
+            print(path)
+        write_data(args.data_out, payload)
+        return 0
+
+    return run_main(main, argv)
+
+
 # --------------------------------------------------------------------------- scales of a case
 
 

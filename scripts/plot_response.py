@@ -112,13 +112,8 @@ def build(args, cube: Optional[gc.Cube] = None):
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    args = parser().parse_args(argv)
-    fig, payload = build(args)
-    for path in gc.save_figure(fig, args.out, args.svg, args.dpi):
-        print(path)
-    gc.write_data(args.data_out, payload)
-    return 0
+    return gc.figure_main(parser, build, argv)
 
 
 if __name__ == "__main__":
-    sys.exit(gc.run_main(main))
+    sys.exit(main())

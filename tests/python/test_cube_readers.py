@@ -12,17 +12,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from engine_binary import guideway_binary
+
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def guideway_binary():
-    env = os.environ.get("GUIDEWAY_BINARY")
-    if env:
-        return env
-    for candidate in (ROOT / "build" / "release" / "guideway", ROOT / "build" / "guideway"):
-        if candidate.exists():
-            return str(candidate)
-    pytest.skip("guideway binary not built (set GUIDEWAY_BINARY)")
 
 
 SWEEP_JOB = """guideway: 1

@@ -17,17 +17,9 @@ import h5py
 import numpy as np
 import pytest
 
+from engine_binary import guideway_binary
+
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def guideway_binary():
-    env = os.environ.get("GUIDEWAY_BINARY")
-    if env:
-        return env
-    for candidate in (ROOT / "build" / "release" / "guideway", ROOT / "build" / "guideway"):
-        if candidate.exists():
-            return str(candidate)
-    pytest.skip("guideway binary not built (set GUIDEWAY_BINARY)")
 
 
 # 2 x 1000 x 2 = 4000 cheap partially coupled cases.
