@@ -531,8 +531,10 @@ CaseRecord Journal::read_at(std::uint64_t offset) const {
 }
 
 namespace {
-void walk(int fd, std::uint64_t begin, std::uint64_t end, const std::filesystem::path& path,
-          const std::function<void(const CaseRecord&, std::uint64_t)>& visit) {
+// The record framing, once: every CRC-checked payload in [begin, end), in file order;
+// visit(payload, length, offset) returns false when the payload does not decode.
+void walk_payloads(int fd, std::uint64_t begin, std::uint64_t end, const std::filesystem::path& path,
+                   const std::function<bool(const char*, std::uint32_t, std::uint64_t)>& visit) {
   WindowReader reader(fd, end);
   for (std::uint64_t offset = begin; offset < end;) {
     const char* prefix = reader.get(offset, 8);
@@ -541,12 +543,20 @@ void walk(int fd, std::uint64_t begin, std::uint64_t end, const std::filesystem:
     const std::uint32_t len = pd.u32();
     const std::uint32_t crc = pd.u32();
     const char* payload = reader.get(offset + 8, len);
-    CaseRecord r;
-    if (payload == nullptr || crc32(payload, len) != crc || !decode_payload(payload, len, r))
+    if (payload == nullptr || crc32(payload, len) != crc || !visit(payload, len, offset))
       throw IoError(path.string() + ": corrupt journal record at byte " + std::to_string(offset));
-    visit(r, offset);
     offset += 8 + len;
   }
+}
+
+void walk(int fd, std::uint64_t begin, std::uint64_t end, const std::filesystem::path& path,
+          const std::function<void(const CaseRecord&, std::uint64_t)>& visit) {
+  walk_payloads(fd, begin, end, path, [&](const char* payload, std::uint32_t len, std::uint64_t offset) {
+    CaseRecord r;
+    if (!decode_payload(payload, len, r)) return false;
+    visit(r, offset);
+    return true;
+  });
 }
 }  // namespace
 
@@ -622,21 +632,13 @@ Journal::RecordView Journal::view_encoded(const std::string& bytes) {
 
 void Journal::for_each_latest_view(const std::function<void(const RecordView&)>& visit) const {
   flush_pending();
-  WindowReader reader(fd_, end_);
-  for (std::uint64_t offset = begin_; offset < end_;) {
-    const char* prefix = reader.get(offset, 8);
-    if (prefix == nullptr) break;
-    Decoder pd(prefix, 8);
-    const std::uint32_t len = pd.u32();
-    const std::uint32_t crc = pd.u32();
-    const char* payload = reader.get(offset + 8, len);
+  walk_payloads(fd_, begin_, end_, path_, [&](const char* payload, std::uint32_t len, std::uint64_t offset) {
     RecordView v;
-    if (payload == nullptr || crc32(payload, len) != crc || !parse_view(payload, len, v))
-      throw IoError(path_.string() + ": corrupt journal record at byte " + std::to_string(offset));
+    if (!parse_view(payload, len, v)) return false;
     const auto it = index_.find(v.case_id);
     if (it != index_.end() && it->second.offset == offset) visit(v);
-    offset += 8 + len;
-  }
+    return true;
+  });
 }
 
 void Journal::for_each_latest(const std::function<void(const CaseRecord&)>& visit) const {
