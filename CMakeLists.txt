@@ -29,7 +29,7 @@ target_compile_options(guideway_warnings INTERFACE
 
 # Version and git commit are stamped into every output (provenance): regenerated at every build.
 set(GUIDEWAY_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cpp)
-set(GUIDEWAY_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DINPUT=${CMAKE_SOURCE_DIR}/engine/src/version.cpp.in
+set(GUIDEWAY_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DINPUT=${CMAKE_SOURCE_DIR}/engine/src/base/version.cpp.in
     -DOUTPUT=${GUIDEWAY_VERSION_SOURCE} -DPROJECT_VERSION=${PROJECT_VERSION})
 execute_process(COMMAND ${CMAKE_COMMAND} ${GUIDEWAY_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
 add_custom_target(guideway_version
@@ -37,7 +37,7 @@ add_custom_target(guideway_version
   BYPRODUCTS ${GUIDEWAY_VERSION_SOURCE}
   COMMENT "Stamping the git commit")
 
-file(GLOB GUIDEWAY_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/src/*.cpp)
+file(GLOB_RECURSE GUIDEWAY_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/src/*.cpp)
 add_library(guideway_core STATIC ${GUIDEWAY_CORE_SOURCES} ${GUIDEWAY_VERSION_SOURCE})
 add_dependencies(guideway_core guideway_version)
 target_include_directories(guideway_core PUBLIC ${CMAKE_SOURCE_DIR}/engine/include)

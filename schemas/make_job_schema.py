@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Writes schemas/job.schema.json (JSON Schema 2020-12) for guideway job files.
 
-The parameter table below mirrors the engine's catalogue (engine/src/params.cpp); the unit
-spellings mirror engine/src/units.cpp. tests/unit/test_params.cpp checks that every catalogue key
+The parameter table below mirrors the engine's catalogue (engine/src/input/params.cpp); the unit
+spellings mirror engine/src/base/units.cpp. tests/unit/test_params.cpp checks that every catalogue key
 is in the schema, and tests/python/test_schema.py that this script reproduces the committed file.
 
     /usr/bin/python3 schemas/make_job_schema.py > schemas/job.schema.json
