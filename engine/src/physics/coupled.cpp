@@ -355,6 +355,348 @@ Series fourier(const std::vector<double>& y, int H, const std::vector<double>& c
   return r;
 }
 
+
+// Front pad positions of the coupled run: s_i = s_start + i ds, with s = 0 (and every joint
+// s = n k) a grid point. The RK4 step is the crossing's steps_per_span refined by an integer
+// factor so that h |lambda_max| <= 0.5.
+struct CoupledGrid {
+  long per_span = 0;  // grid steps per span actually used
+  double ds = 0;      // spans per step
+  double h = 0;       // tau per step
+  long N = 0;         // steps per crossing (one unit, k spans)
+  long i0 = 0;        // index of s = 0
+  double s_start = 0;
+  int first_reportable = 0;  // first crossing with the rear pad on real units throughout
+
+  CoupledGrid(const BeamModes& modes, const CoupledProblem& p) {
+    const double h0 = 2.0 * kPi / (p.Vc * p.steps_per_span);
+    const int refine = std::max(1, static_cast<int>(std::ceil(h0 * fastest_rate(modes, p) / 0.5)));
+    per_span = static_cast<long>(p.steps_per_span) * refine;
+    ds = 1.0 / static_cast<double>(per_span);
+    h = 2.0 * kPi * ds / p.Vc;
+    N = per_span * p.k;
+    i0 = static_cast<long>(std::ceil(0.5 * p.Lp / ds - 1e-9)) + 1;
+    s_start = -static_cast<double>(i0) * ds;
+    first_reportable = static_cast<int>(std::ceil((p.La + 0.5 * p.Lp) / p.k - 1e-12));
+  }
+};
+
+// One fully coupled run, in the manner of Ceres' TrustRegionMinimizer: the algorithm as short
+// private stages over member state. run() = approach on the rigid level track, crossings until
+// the vehicle state repeats (or a shooting solve of the crossing map when iteration contracts
+// too slowly), then the outputs of the last crossing.
+class CoupledRun {
+ public:
+  CoupledRun(const BeamModes& modes, const CoupledProblem& p)
+      : p_(p),
+        k_(p.k),
+        H_(p.harmonics > 0 ? p.harmonics : 2 * p.k),
+        nm_(modes.size()),
+        grid_(modes, p),
+        sys_(modes, p, grid_.s_start, grid_.ds),
+        rk_(sys_),
+        y_(static_cast<std::size_t>(rk_.size()), 0.0),
+        n_(sys_.coordinates()),
+        nveh_(sys_.vehicle_coordinates()),
+        nz_(sys_.first_order_states()) {
+    set_up_records(modes);
+  }
+
+  CoupledResult run() {
+    CoupledResult r;
+    r.steps_per_span = static_cast<int>(grid_.per_span);
+    approach();
+    reach_steady_state(r);
+    collect_guideway(r);
+    collect_vehicle(r);
+    collect_forces(r);
+    if (p_.histories) collect_histories(r);
+    return r;
+  }
+
+ private:
+  // Mid-span shape and curvature of every span per mode, and the per-crossing records (front
+  // position s = j ds, j = 0 .. N-1 within the crossing).
+  void set_up_records(const BeamModes& modes) {
+    phi_mid_.resize(static_cast<std::size_t>(k_) * nm_);
+    curv_mid_.resize(phi_mid_.size());
+    for (int i = 0; i < k_; ++i)
+      for (int m = 0; m < nm_; ++m) {
+        phi_mid_[i * nm_ + m] = modes.shape(m, i + 0.5);
+        curv_mid_[i * nm_ + m] = modes.curvature(m, i + 0.5);
+      }
+    for (auto* v : {&yof_, &yor_, &acf_, &acr_, &pf_, &pr_}) v->assign(grid_.N, 0.0);
+    ym_span_.assign(k_, 0.0);
+    mm_span_.assign(k_, 0.0);
+  }
+
+  // The vehicle rolls on the rigid level approach up to s = 0.
+  void approach() {
+    for (long i = 0; i < grid_.i0; ++i) step(i, false);
+    sys_.prepare_step(grid_.i0, grid_.h, y_);
+    vehicle_state(start_prev_);
+  }
+
+  // Vehicle coordinates, velocities and first-order states (the part of the state that decides
+  // whether successive crossings repeat).
+  void vehicle_state(std::vector<double>& out) const {
+    out.clear();
+    for (int c = 0; c < nveh_; ++c) out.push_back(y_[c]);
+    for (int c = 0; c < nveh_; ++c) out.push_back(y_[n_ + c]);
+    for (int c = 0; c < nz_; ++c) out.push_back(y_[2 * n_ + c]);
+  }
+
+  // Guideway maxima over the units under the vehicle and the vehicle state's scale, both at the
+  // start of the step.
+  void record_state() {
+    for (int s = 0; s < sys_.slots(); ++s) {
+      if (!sys_.slot_active(s)) continue;
+      const double* am = &y_[sys_.slot_offset(s)];
+      for (int sp = 0; sp < k_; ++sp) {
+        double d = 0, c = 0;
+        for (int m = 0; m < nm_; ++m) {
+          d += am[m] * phi_mid_[sp * nm_ + m];
+          c += am[m] * curv_mid_[sp * nm_ + m];
+        }
+        ym_span_[sp] = std::max(ym_span_[sp], std::abs(d));
+        mm_span_[sp] = std::max(mm_span_[sp], std::abs(c) / (kPi * kPi));
+      }
+    }
+    for (int c = 0; c < nveh_; ++c)
+      scale_ = std::max({scale_, std::abs(y_[c]), std::abs(y_[n_ + c])});
+    for (int c = 0; c < nz_; ++c) scale_ = std::max(scale_, std::abs(y_[2 * n_ + c]));
+  }
+
+  // Accelerations, pad deflections and forces at the start of step i (sample j of the crossing).
+  void record_step(long i) {
+    const long j = (i - grid_.i0) % grid_.N;
+    const auto& d = rk_.start_derivative();  // [v, a, zdot] at the start of the step
+    acf_[j] = d[n_ + 0] + d[n_ + 1];
+    acr_[j] = d[n_ + 0] - d[n_ + 1];
+    yof_[j] = sys_.ground(0);
+    yor_[j] = sys_.ground(1);
+    pf_[j] = sys_.force(0);
+    pr_[j] = sys_.force(1);
+  }
+
+  // One grid step i -> i + 1; with `record`, the step's start is sample (i - i0) mod N.
+  void step(long i, bool record) {
+    sys_.prepare_step(i, grid_.h, y_);
+    if (record) record_state();
+    rk_.step(sys_, static_cast<double>(i) * grid_.h, grid_.h, y_);
+    if (record) record_step(i);
+    for (double val : y_)
+      if (!std::isfinite(val))
+        throw CoupledNotConverged("coupled integration diverged at s = " +
+                                  std::to_string(grid_.s_start + static_cast<double>(i) * grid_.ds) +
+                                  " spans (non-finite state)");
+  }
+
+  // Crossing c: front pad from s = c k to (c + 1) k; leaves y prepared for the next crossing.
+  void run_crossing(int c, bool record) {
+    if (record) {
+      scale_ = 0;
+      std::fill(ym_span_.begin(), ym_span_.end(), 0.0);
+      std::fill(mm_span_.begin(), mm_span_.end(), 0.0);
+    }
+    const long ic = grid_.i0 + static_cast<long>(c) * grid_.N;
+    for (long i = ic; i < ic + grid_.N; ++i) step(i, record);
+    sys_.prepare_step(ic + grid_.N, grid_.h, y_);
+  }
+
+  double relative_change() const {
+    double diff = 0;
+    for (std::size_t c = 0; c < start_now_.size(); ++c)
+      diff = std::max(diff, std::abs(start_now_[c] - start_prev_[c]));
+    if (scale_ == 0) return diff == 0 ? 0.0 : 1.0;
+    return diff / scale_;
+  }
+
+  // Indices in y of the state a crossing starts from: vehicle and the units already under it
+  // (by position relative to the crossing), their velocities, the first-order states.
+  std::vector<int> crossing_state_indices() const {
+    std::vector<int> idx;
+    for (int q = 0; q < nveh_; ++q) idx.push_back(q);
+    for (int s = 0; s < sys_.slots(); ++s)
+      if (sys_.slot_active(s))
+        for (int m = 0; m < nm_; ++m) idx.push_back(sys_.slot_offset(s) + m);
+    const std::size_t nq = idx.size();
+    for (std::size_t q = 0; q < nq; ++q) idx.push_back(n_ + idx[q]);
+    for (int q = 0; q < nz_; ++q) idx.push_back(2 * n_ + q);
+    return idx;
+  }
+
+  // The crossing map x_c -> x_{c+1} restarted from state x given on the indices idx.
+  Eigen::VectorXd crossing_map(int c, const std::vector<int>& idx, const Eigen::VectorXd& x) {
+    const long ic = grid_.i0 + static_cast<long>(c) * grid_.N;
+    const int d = static_cast<int>(idx.size());
+    std::fill(y_.begin(), y_.end(), 0.0);
+    for (int q = 0; q < d; ++q) y_[idx[q]] = x[q];
+    sys_.prepare_step(ic, grid_.h, y_, /*keep_state=*/true);
+    run_crossing(c, false);
+    sys_.shift_units_back(y_);
+    Eigen::VectorXd out(d);
+    for (int q = 0; q < d; ++q) out[q] = y_[idx[q]];
+    return out;
+  }
+
+  // Periodic state by shooting: the crossing map is affine, x' = A x + b, so the periodic state
+  // solves (I - A) x = b; A and b cost one crossing per state component. Used when successive
+  // crossings contract too slowly (light damping, xi_v = 0) for iteration to be cheaper.
+  int shoot(int c) {
+    const long ic = grid_.i0 + static_cast<long>(c) * grid_.N;
+    const std::vector<int> idx = crossing_state_indices();
+    const int d = static_cast<int>(idx.size());
+    const Eigen::VectorXd b = crossing_map(c, idx, Eigen::VectorXd::Zero(d));
+    Eigen::MatrixXd I_A = Eigen::MatrixXd::Identity(d, d);
+    for (int q = 0; q < d; ++q) I_A.col(q) -= crossing_map(c, idx, Eigen::VectorXd::Unit(d, q)) - b;
+    const Eigen::VectorXd x = I_A.fullPivLu().solve(b);
+    std::fill(y_.begin(), y_.end(), 0.0);
+    for (int q = 0; q < d; ++q) y_[idx[q]] = std::isfinite(x[q]) ? x[q] : 0.0;
+    sys_.prepare_step(ic, grid_.h, y_, /*keep_state=*/true);
+    return d + 1;  // crossings spent
+  }
+
+  // Shooting pays off when the crossings still needed at the observed contraction rate exceed
+  // its cost (one crossing per state component).
+  bool shooting_pays(double change, double prev_change, int spent) const {
+    const double rho = change / prev_change;
+    const double remaining =
+        (rho > 0 && rho < 1) ? std::log(p_.steady_tol / change) / std::log(rho) : 1e300;
+    const int cost = 2 * (nveh_ + nm_ * sys_.slots()) + nz_ + 2;
+    return remaining > cost && spent + cost < p_.max_crossings;
+  }
+
+  // Crossings until the vehicle state at the start of two successive units agrees to
+  // steady_tol; the records then hold the last (steady) crossing.
+  void reach_steady_state(CoupledResult& r) {
+    int c = 0, spent = 0;
+    double change = 1, prev_change = 1;
+    bool shot = false;
+    while (spent < p_.max_crossings) {
+      run_crossing(c, true);
+      ++spent;
+      vehicle_state(start_now_);
+      change = relative_change();
+      if (c >= grid_.first_reportable && change <= p_.steady_tol) {
+        r.converged = true;
+        break;
+      }
+      ++c;
+      if (!shot && c >= grid_.first_reportable + 2 && shooting_pays(change, prev_change, spent)) {
+        spent += shoot(c);
+        shot = true;
+        vehicle_state(start_now_);
+      }
+      prev_change = change;
+      start_prev_ = start_now_;
+    }
+    r.crossings = spent;
+    r.steady_change = change;
+    if (!r.converged) {
+      r.message = "coupled solver: steady state not reached after " + std::to_string(r.crossings) +
+                  " crossings (max_crossings = " + std::to_string(p_.max_crossings) +
+                  "); relative change of the vehicle state over the last crossing " +
+                  std::to_string(change) + " > steady_tol = " + std::to_string(p_.steady_tol);
+      if (!p_.allow_unconverged) throw CoupledNotConverged(r.message);
+    }
+  }
+
+  // Guideway outputs of the last crossing: mid-span maxima, pad deflections and their series.
+  void collect_guideway(CoupledResult& r) {
+    const long N = grid_.N;
+    r.Ym_span = ym_span_;
+    r.Mtm_span = mm_span_;
+    r.Ym = *std::max_element(ym_span_.begin(), ym_span_.end());
+    r.Mtm = *std::max_element(mm_span_.begin(), mm_span_.end());
+    r.Yof_max = -1e300;
+    r.Yor_max = -1e300;
+    for (long j = 0; j < N; ++j) {
+      r.Yof_max = std::max(r.Yof_max, -yof_[j]);
+      r.Yor_max = std::max(r.Yor_max, -yor_[j]);
+    }
+    cs_.resize(N);
+    sn_.resize(N);
+    for (long j = 0; j < N; ++j) {
+      const double th = 2.0 * kPi * static_cast<double>(j) / static_cast<double>(N);
+      cs_[j] = std::cos(th);
+      sn_[j] = std::sin(th);
+    }
+    const Series sf = fourier(yof_, H_, cs_, sn_), sr = fourier(yor_, H_, cs_, sn_);
+    r.af0 = sf.mean;
+    r.ar0 = sr.mean;
+    r.af = sf.a;
+    r.bf = sf.b;
+    r.ar = sr.a;
+    r.br = sr.b;
+  }
+
+  // Body accelerations: Y'' per tau^2 -> omega_v^2 y* (x Omega^2) and g (x 2M).
+  void collect_vehicle(CoupledResult& r) const {
+    const double Om = *p_.Omega;
+    const double to_v = Om * Om, to_g = 2.0 * *p_.M;
+    const Series qf = fourier(acf_, H_, cs_, sn_), qr = fourier(acr_, H_, cs_, sn_);
+    r.freq_ratio.resize(H_);
+    r.rms_front.resize(H_);
+    r.rms_rear.resize(H_);
+    for (int i = 0; i < H_; ++i) {
+      r.freq_ratio[i] = (i + 1) * p_.Vc * Om / k_;
+      r.rms_front[i] = to_v * std::hypot(qf.a[i], qf.b[i]) / std::sqrt(2.0);
+      r.rms_rear[i] = to_v * std::hypot(qr.a[i], qr.b[i]) / std::sqrt(2.0);
+    }
+    const double pkf = peak_magnitude(acf_), pkr = peak_magnitude(acr_);
+    r.peak_accel_front = to_v * pkf;
+    r.peak_accel_rear = to_v * pkr;
+    r.peak_accel_front_g = to_g * pkf;
+    r.peak_accel_rear_g = to_g * pkr;
+  }
+
+  // Suspension forces on the guideway, P/W, over the last crossing.
+  void collect_forces(CoupledResult& r) const {
+    auto [fmin, fmax] = std::minmax_element(pf_.begin(), pf_.end());
+    auto [rmin, rmax] = std::minmax_element(pr_.begin(), pr_.end());
+    r.force_front_min = *fmin;
+    r.force_front_max = *fmax;
+    r.force_rear_min = *rmin;
+    r.force_rear_max = *rmax;
+    double fv = 0;
+    for (long j = 0; j < grid_.N; ++j)
+      fv = std::max({fv, std::abs(pf_[j] - 0.5), std::abs(pr_[j] - 0.5)});
+    r.force_variation = fv / 0.5;
+  }
+
+  void collect_histories(CoupledResult& r) const {
+    const long N = grid_.N;
+    const double to_v = *p_.Omega * *p_.Omega;
+    r.s.resize(N);
+    for (long j = 0; j < N; ++j) r.s[j] = static_cast<double>(j) * grid_.ds;
+    r.Yof = yof_;
+    r.Yor = yor_;
+    r.accel_front.resize(N);
+    r.accel_rear.resize(N);
+    for (long j = 0; j < N; ++j) {
+      r.accel_front[j] = to_v * acf_[j];
+      r.accel_rear[j] = to_v * acr_[j];
+    }
+    r.force_front = pf_;
+    r.force_rear = pr_;
+  }
+
+  const CoupledProblem& p_;
+  const int k_, H_, nm_;
+  const CoupledGrid grid_;
+  CoupledSystem sys_;
+  RungeKutta4 rk_;
+  std::vector<double> y_;  // integrator state [q, v, z]
+  const int n_, nveh_, nz_;
+  std::vector<double> phi_mid_, curv_mid_;
+  std::vector<double> yof_, yor_, acf_, acr_, pf_, pr_;  // records of the current crossing
+  std::vector<double> ym_span_, mm_span_;
+  std::vector<double> start_prev_, start_now_;  // vehicle state at the start of two crossings
+  double scale_ = 0;  // largest |vehicle state component| over the current crossing
+  std::vector<double> cs_, sn_;  // cos, sin of 2 pi j / N
+};
+
 }  // namespace
 
 void CoupledProblem::validate() const {
@@ -382,254 +724,7 @@ CoupledResult solve_coupled(const BeamModes& modes, const CoupledProblem& p) {
   if (modes.spans() != p.k)
     throw std::invalid_argument("beam modes are for " + std::to_string(modes.spans()) +
                                 " spans, the problem has k = " + std::to_string(p.k));
-  const int k = p.k;
-  const int H = p.harmonics > 0 ? p.harmonics : 2 * k;
-  const double Om = *p.Omega, M = *p.M;
-
-  // Grid: front pad mid-point at s_i = s_start + i ds, with s = 0 (and every joint s = n k) a
-  // grid point. The RK4 step is refined by an integer factor so that h |lambda_max| <= 0.5.
-  const double h0 = 2.0 * kPi / (p.Vc * p.steps_per_span);
-  const int refine = std::max(1, static_cast<int>(std::ceil(h0 * fastest_rate(modes, p) / 0.5)));
-  const long per_span = static_cast<long>(p.steps_per_span) * refine;
-  const double ds = 1.0 / static_cast<double>(per_span);
-  const double h = 2.0 * kPi * ds / p.Vc;
-  const long N = per_span * k;  // steps per crossing
-  const long i0 = static_cast<long>(std::ceil(0.5 * p.Lp / ds - 1e-9)) + 1;  // index of s = 0
-  const double s_start = -static_cast<double>(i0) * ds;
-  // The reported crossing must have the rear pad on real units throughout.
-  const int first_reportable = static_cast<int>(std::ceil((p.La + 0.5 * p.Lp) / k - 1e-12));
-
-  CoupledSystem sys(modes, p, s_start, ds);
-  RungeKutta4 rk(sys);
-  std::vector<double> y(static_cast<std::size_t>(rk.size()), 0.0);
-  const int n = sys.coordinates();
-  const int nveh = sys.vehicle_coordinates();
-  const int nz = sys.first_order_states();
-
-  // Mid-span shape and curvature of every span, per mode.
-  const int nm = modes.size();
-  std::vector<double> phi_mid(static_cast<std::size_t>(k) * nm), curv_mid(phi_mid.size());
-  for (int i = 0; i < k; ++i)
-    for (int m = 0; m < nm; ++m) {
-      phi_mid[i * nm + m] = modes.shape(m, i + 0.5);
-      curv_mid[i * nm + m] = modes.curvature(m, i + 0.5);
-    }
-
-  // Per-crossing records (front position s = j ds, j = 0 .. N-1 within the crossing).
-  std::vector<double> yof(N), yor(N), acf(N), acr(N), pf(N), pr(N);
-  std::vector<double> ym_span(k), mm_span(k);
-  auto vehicle_state = [&](std::vector<double>& out) {
-    out.clear();
-    for (int c = 0; c < nveh; ++c) out.push_back(y[c]);
-    for (int c = 0; c < nveh; ++c) out.push_back(y[n + c]);
-    for (int c = 0; c < nz; ++c) out.push_back(y[2 * n + c]);
-  };
-  std::vector<double> start_prev, start_now;
-  double scale = 0;  // largest |vehicle state component| over the current crossing
-
-  // One grid step i -> i + 1; with `record`, the step's start is sample j = (i - i0) mod N.
-  auto integrate = [&](long i, bool record) {
-    sys.prepare_step(i, h, y);
-    if (record) {
-      // Guideway maxima over the units under the vehicle (state at the start of the step).
-      for (int s = 0; s < sys.slots(); ++s) {
-        if (!sys.slot_active(s)) continue;
-        const double* am = &y[sys.slot_offset(s)];
-        for (int sp = 0; sp < k; ++sp) {
-          double d = 0, c = 0;
-          for (int m = 0; m < nm; ++m) {
-            d += am[m] * phi_mid[sp * nm + m];
-            c += am[m] * curv_mid[sp * nm + m];
-          }
-          ym_span[sp] = std::max(ym_span[sp], std::abs(d));
-          mm_span[sp] = std::max(mm_span[sp], std::abs(c) / (kPi * kPi));
-        }
-      }
-      for (int c = 0; c < nveh; ++c) scale = std::max({scale, std::abs(y[c]), std::abs(y[n + c])});
-      for (int c = 0; c < nz; ++c) scale = std::max(scale, std::abs(y[2 * n + c]));
-    }
-    rk.step(sys, static_cast<double>(i) * h, h, y);
-    if (record) {
-      const long j = (i - i0) % N;
-      const auto& d = rk.start_derivative();  // [v, a, zdot] at the start of the step
-      acf[j] = d[n + 0] + d[n + 1];
-      acr[j] = d[n + 0] - d[n + 1];
-      yof[j] = sys.ground(0);
-      yor[j] = sys.ground(1);
-      pf[j] = sys.force(0);
-      pr[j] = sys.force(1);
-    }
-    for (double val : y)
-      if (!std::isfinite(val))
-        throw CoupledNotConverged("coupled integration diverged at s = " +
-                                  std::to_string(s_start + static_cast<double>(i) * ds) +
-                                  " spans (non-finite state)");
-  };
-  // Crossing c: front pad from s = c k to (c + 1) k; leaves y prepared for the next crossing.
-  auto run_crossing = [&](int c, bool record) {
-    if (record) {
-      scale = 0;
-      std::fill(ym_span.begin(), ym_span.end(), 0.0);
-      std::fill(mm_span.begin(), mm_span.end(), 0.0);
-    }
-    const long ic = i0 + static_cast<long>(c) * N;
-    for (long i = ic; i < ic + N; ++i) integrate(i, record);
-    sys.prepare_step(ic + N, h, y);
-  };
-  auto relative_change = [&]() {
-    double diff = 0;
-    for (std::size_t c = 0; c < start_now.size(); ++c)
-      diff = std::max(diff, std::abs(start_now[c] - start_prev[c]));
-    if (scale == 0) return diff == 0 ? 0.0 : 1.0;
-    return diff / scale;
-  };
-
-  // Periodic state by shooting: the crossing map x_c -> x_{c+1} on the state at the start of a
-  // crossing (vehicle + units already under the vehicle, by position relative to the crossing) is
-  // affine, x' = A x + b, so the periodic state solves (I - A) x = b; A and b cost one crossing
-  // per state component. Used when successive crossings contract too slowly (light damping,
-  // xi_v = 0) for iteration to be cheaper.
-  auto shoot = [&](int c) {
-    const long ic = i0 + static_cast<long>(c) * N;
-    std::vector<int> idx;
-    for (int q = 0; q < nveh; ++q) idx.push_back(q);
-    for (int s = 0; s < sys.slots(); ++s)
-      if (sys.slot_active(s))
-        for (int m = 0; m < nm; ++m) idx.push_back(sys.slot_offset(s) + m);
-    const std::size_t nq = idx.size();
-    for (std::size_t q = 0; q < nq; ++q) idx.push_back(n + idx[q]);
-    for (int q = 0; q < nz; ++q) idx.push_back(2 * n + q);
-    const int d = static_cast<int>(idx.size());
-    auto map = [&](const Eigen::VectorXd& x) {
-      std::fill(y.begin(), y.end(), 0.0);
-      for (int q = 0; q < d; ++q) y[idx[q]] = x[q];
-      sys.prepare_step(ic, h, y, /*keep_state=*/true);
-      run_crossing(c, false);
-      sys.shift_units_back(y);
-      Eigen::VectorXd out(d);
-      for (int q = 0; q < d; ++q) out[q] = y[idx[q]];
-      return out;
-    };
-    const Eigen::VectorXd b = map(Eigen::VectorXd::Zero(d));
-    Eigen::MatrixXd I_A = Eigen::MatrixXd::Identity(d, d);
-    for (int q = 0; q < d; ++q) I_A.col(q) -= map(Eigen::VectorXd::Unit(d, q)) - b;
-    const Eigen::VectorXd x = I_A.fullPivLu().solve(b);
-    std::fill(y.begin(), y.end(), 0.0);
-    for (int q = 0; q < d; ++q) y[idx[q]] = std::isfinite(x[q]) ? x[q] : 0.0;
-    sys.prepare_step(ic, h, y, /*keep_state=*/true);
-    return d + 1;  // crossings spent
-  };
-
-  CoupledResult r;
-  r.steps_per_span = static_cast<int>(per_span);
-  for (long i = 0; i < i0; ++i) integrate(i, false);  // rigid approach up to s = 0
-  sys.prepare_step(i0, h, y);
-  vehicle_state(start_prev);
-  int c = 0, spent = 0;
-  double change = 1, prev_change = 1;
-  bool shot = false;
-  while (spent < p.max_crossings) {
-    run_crossing(c, true);
-    ++spent;
-    vehicle_state(start_now);
-    change = relative_change();
-    if (c >= first_reportable && change <= p.steady_tol) {
-      r.converged = true;
-      break;
-    }
-    ++c;
-    if (!shot && c >= first_reportable + 2) {
-      const double rho = change / prev_change;
-      const double remaining = (rho > 0 && rho < 1) ? std::log(p.steady_tol / change) / std::log(rho)
-                                                     : 1e300;
-      const int cost = 2 * (nveh + nm * sys.slots()) + nz + 2;
-      if (remaining > cost && spent + cost < p.max_crossings) {
-        spent += shoot(c);
-        shot = true;
-        vehicle_state(start_now);
-      }
-    }
-    prev_change = change;
-    start_prev = start_now;
-  }
-  const double last_change = change;
-  r.crossings = spent;
-  r.steady_change = last_change;
-  if (!r.converged) {
-    r.message = "coupled solver: steady state not reached after " + std::to_string(r.crossings) +
-                " crossings (max_crossings = " + std::to_string(p.max_crossings) +
-                "); relative change of the vehicle state over the last crossing " +
-                std::to_string(last_change) + " > steady_tol = " + std::to_string(p.steady_tol);
-    if (!p.allow_unconverged) throw CoupledNotConverged(r.message);
-  }
-
-  // Outputs of the last complete crossing.
-  r.Ym_span = ym_span;
-  r.Mtm_span = mm_span;
-  r.Ym = *std::max_element(ym_span.begin(), ym_span.end());
-  r.Mtm = *std::max_element(mm_span.begin(), mm_span.end());
-  r.Yof_max = -1e300;
-  r.Yor_max = -1e300;
-  for (long j = 0; j < N; ++j) {
-    r.Yof_max = std::max(r.Yof_max, -yof[j]);
-    r.Yor_max = std::max(r.Yor_max, -yor[j]);
-  }
-  std::vector<double> cs(N), sn(N);
-  for (long j = 0; j < N; ++j) {
-    const double th = 2.0 * kPi * static_cast<double>(j) / static_cast<double>(N);
-    cs[j] = std::cos(th);
-    sn[j] = std::sin(th);
-  }
-  const Series sf = fourier(yof, H, cs, sn), sr = fourier(yor, H, cs, sn);
-  r.af0 = sf.mean;
-  r.ar0 = sr.mean;
-  r.af = sf.a;
-  r.bf = sf.b;
-  r.ar = sr.a;
-  r.br = sr.b;
-
-  // Accelerations: Y'' per tau^2 -> omega_v^2 y* (x Omega^2) and g (x 2M).
-  const double to_v = Om * Om, to_g = 2.0 * M;
-  const Series qf = fourier(acf, H, cs, sn), qr = fourier(acr, H, cs, sn);
-  r.freq_ratio.resize(H);
-  r.rms_front.resize(H);
-  r.rms_rear.resize(H);
-  for (int i = 0; i < H; ++i) {
-    r.freq_ratio[i] = (i + 1) * p.Vc * Om / k;
-    r.rms_front[i] = to_v * std::hypot(qf.a[i], qf.b[i]) / std::sqrt(2.0);
-    r.rms_rear[i] = to_v * std::hypot(qr.a[i], qr.b[i]) / std::sqrt(2.0);
-  }
-  const double pkf = peak_magnitude(acf), pkr = peak_magnitude(acr);
-  r.peak_accel_front = to_v * pkf;
-  r.peak_accel_rear = to_v * pkr;
-  r.peak_accel_front_g = to_g * pkf;
-  r.peak_accel_rear_g = to_g * pkr;
-
-  auto [fmin, fmax] = std::minmax_element(pf.begin(), pf.end());
-  auto [rmin, rmax] = std::minmax_element(pr.begin(), pr.end());
-  r.force_front_min = *fmin;
-  r.force_front_max = *fmax;
-  r.force_rear_min = *rmin;
-  r.force_rear_max = *rmax;
-  double fv = 0;
-  for (long j = 0; j < N; ++j) fv = std::max({fv, std::abs(pf[j] - 0.5), std::abs(pr[j] - 0.5)});
-  r.force_variation = fv / 0.5;
-
-  if (p.histories) {
-    r.s.resize(N);
-    for (long j = 0; j < N; ++j) r.s[j] = static_cast<double>(j) * ds;
-    r.Yof = yof;
-    r.Yor = yor;
-    r.accel_front.resize(N);
-    r.accel_rear.resize(N);
-    for (long j = 0; j < N; ++j) {
-      r.accel_front[j] = to_v * acf[j];
-      r.accel_rear[j] = to_v * acr[j];
-    }
-    r.force_front = pf;
-    r.force_rear = pr;
-  }
-  return r;
+  return CoupledRun(modes, p).run();
 }
 
 }  // namespace guideway
