@@ -18,22 +18,16 @@
 #include <vector>
 
 #include "guideway/beam_modes.h"
+#include "guideway/passage.h"
 #include "guideway/vehicle.h"
 
 namespace guideway {
 
 enum class FourierFrame { Common, RearPad };
 
-struct PartialProblem {
-  int k = 1;              // spans per unit
-  int modes = 0;          // modes per unit (0 = k)
-  double Vc = 0.5;        // crossing frequency ratio v / (l_s f*)
-  double La = 0.0;        // l_a / l_s
-  double Lp = 0.0;        // l_p / l_s
-  double xi_m = 0.0;      // modal damping ratio of every mode
-  double camber = 0.0;    // cosine camber amplitude per span, in y* (upward)
-  int harmonics = 0;      // Fourier terms (0 = 2k)
-  int steps_per_span = 256;
+// The passage fields (k, modes, Vc, La, Lp, xi_m, camber, harmonics, steps_per_span) are shared
+// with the fully coupled problem: passage.h.
+struct PartialProblem : Passage {
   FourierFrame frame = FourierFrame::Common;
   // Vehicle (optional: without Omega there is no frequency scale and no vehicle output).
   VehicleParams vehicle;
@@ -67,11 +61,6 @@ struct PartialResult {
 
 PartialResult solve_partial(const BeamModes& modes, const PartialProblem& problem);
 
-// Checks the guideway and passage fields that the partially and fully coupled problems share
-// (k, modes, Vc, La, Lp, xi_m, camber, harmonics, steps_per_span); throws std::invalid_argument
-// naming the field and the rule.
-void validate_passage(int k, int modes, double Vc, double La, double Lp, double xi_m, double camber,
-                      int harmonics, int steps_per_span);
 PartialResult solve_partial(const PartialProblem& problem);  // builds the modes
 
 }  // namespace guideway

@@ -30,22 +30,15 @@
 #include <vector>
 
 #include "guideway/beam_modes.h"
+#include "guideway/passage.h"
 #include "guideway/vehicle.h"
 
 namespace guideway {
 
-struct CoupledProblem {
-  int k = 1;            // spans per unit
-  int modes = 0;        // modes per unit (0 = k)
-  double Vc = 0.5;      // crossing frequency ratio v / (l_s f*)
-  double La = 0.0;      // l_a / l_s
-  double Lp = 0.0;      // l_p / l_s
-  double xi_m = 0.0;    // modal damping ratio of every mode
-  double camber = 0.0;  // cosine camber amplitude per span, in y* (upward)
-  int harmonics = 0;    // Fourier terms (0 = 2k)
-  // Grid steps per span; refined automatically (by an integer factor) when the fastest system
-  // eigenvalue |lambda| would exceed 0.5 / h.
-  int steps_per_span = 256;
+// The passage fields (k, modes, Vc, La, Lp, xi_m, camber, harmonics, steps_per_span) are shared
+// with the partially coupled problem: passage.h. steps_per_span is refined automatically (by an
+// integer factor) when the fastest system eigenvalue |lambda| would exceed 0.5 / h.
+struct CoupledProblem : Passage {
   VehicleParams vehicle;
   std::optional<double> Omega;  // f* / f_v, required
   std::optional<double> M;      // (m_v + m_u) / (rho a l_s), required

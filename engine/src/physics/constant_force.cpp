@@ -9,10 +9,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "guideway/numerics.h"
+#include "guideway/validate.h"
+
 namespace guideway {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // Exact one-step map of  a'' + 2 z w a' + w^2 a = F(tau)  for F linear over the step
 // (first-order hold):  x1 = Phi x0 + G0 F0 + G1 F1,  x = (a, a').
@@ -39,70 +40,12 @@ HoldStep first_order_hold(double w, double zeta, double dt) {
   return h;
 }
 
-// Largest |v| of a sampled series, refined by a parabola through the three samples around it.
-double peak_magnitude(const double* v, long n, long stride = 1) {
-  long best = 0;
-  double vmax = -1;
-  for (long i = 0; i < n; ++i) {
-    const double a = std::abs(v[i * stride]);
-    if (a > vmax) {
-      vmax = a;
-      best = i;
-    }
-  }
-  if (best > 0 && best < n - 1) {
-    const double y0 = std::abs(v[(best - 1) * stride]), y2 = std::abs(v[(best + 1) * stride]);
-    const double curv = y0 - 2.0 * vmax + y2;
-    if (curv < 0) vmax -= (y0 - y2) * (y0 - y2) / (8.0 * curv);
-  }
-  return vmax;
-}
-
-double camber_at(double amplitude, double X) {
-  return amplitude == 0.0 ? 0.0 : amplitude * 0.5 * (1.0 - std::cos(2.0 * kPi * X));
-}
-
-// Sum over harmonics i = 1..n of Re(c_i e^{j i theta}) at P equally spaced theta in [0, 2 pi).
-std::vector<double> harmonic_series(const std::vector<std::complex<double>>& c, long P) {
-  std::vector<double> out(P, 0.0);
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    const double dtheta = 2.0 * kPi * static_cast<double>(i + 1) / static_cast<double>(P);
-    const std::complex<double> rot(std::cos(dtheta), std::sin(dtheta));
-    std::complex<double> z = c[i];
-    for (long p = 0; p < P; ++p) {
-      if ((p & 63) == 0) z = c[i] * std::polar(1.0, dtheta * static_cast<double>(p));
-      out[p] += z.real();
-      z *= rot;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
-void validate_passage(int k, int modes, double Vc, double La, double Lp, double xi_m, double camber,
-                      int harmonics, int steps_per_span) {
-  auto bad = [](const std::string& field, const std::string& rule, double v) {
-    throw std::invalid_argument(field + " must be " + rule + ", got " + std::to_string(v));
-  };
-  if (k < 1) bad("k", ">= 1", k);
-  if (modes < 0) bad("modes", ">= 1", modes);
-  if (!(Vc > 0) || !std::isfinite(Vc)) bad("Vc", "> 0", Vc);
-  if (!(La >= 0) || !std::isfinite(La)) bad("La", ">= 0", La);
-  if (!(Lp >= 0) || !std::isfinite(Lp)) bad("Lp", ">= 0", Lp);
-  if (!(xi_m >= 0 && xi_m < 1)) bad("xi_m", "in [0, 1)", xi_m);
-  if (!std::isfinite(camber)) bad("camber", "finite", camber);
-  if (harmonics < 0) bad("harmonics", ">= 1", harmonics);
-  if (steps_per_span < 4) bad("steps_per_span", ">= 4", steps_per_span);
-}
-
 void PartialProblem::validate() const {
-  auto bad = [](const std::string& field, const std::string& rule, double v) {
-    throw std::invalid_argument(field + " must be " + rule + ", got " + std::to_string(v));
-  };
-  validate_passage(k, modes, Vc, La, Lp, xi_m, camber, harmonics, steps_per_span);
-  if (Omega && (!(*Omega > 0) || !std::isfinite(*Omega))) bad("Omega", "> 0", *Omega);
-  if (M && (!(*M >= 0) || !std::isfinite(*M))) bad("M", ">= 0", *M);
+  Passage::validate();
+  if (Omega) check::gt("Omega", *Omega, 0.0);
+  if (M) check::ge("M", *M, 0.0);
   vehicle.validate();
 }
 
@@ -232,34 +175,14 @@ PartialResult solve_partial(const BeamModes& modes, const PartialProblem& p) {
   }
 
   // Fourier series over one unit (period k spans), both pads in the common frame.
-  r.af.assign(H, 0.0);
-  r.bf.assign(H, 0.0);
-  r.ar.assign(H, 0.0);
-  r.br.assign(H, 0.0);
-  for (long j = 0; j < period; ++j) {
-    r.af0 += yof[j];
-    r.ar0 += yor[j];
-  }
-  r.af0 /= static_cast<double>(period);
-  r.ar0 /= static_cast<double>(period);
-  for (int i = 1; i <= H; ++i) {
-    const double dth = 2.0 * kPi * i / static_cast<double>(period);
-    const std::complex<double> rot(std::cos(dth), std::sin(dth));
-    std::complex<double> z(1.0, 0.0);
-    double afs = 0, bfs = 0, ars = 0, brs = 0;
-    for (long j = 0; j < period; ++j) {
-      if ((j & 63) == 0) z = std::polar(1.0, dth * static_cast<double>(j));
-      afs += yof[j] * z.real();
-      bfs += yof[j] * z.imag();
-      ars += yor[j] * z.real();
-      brs += yor[j] * z.imag();
-      z *= rot;
-    }
-    const double scale = 2.0 / static_cast<double>(period);
-    r.af[i - 1] = afs * scale;
-    r.bf[i - 1] = bfs * scale;
-    r.ar[i - 1] = ars * scale;
-    r.br[i - 1] = brs * scale;
+  {
+    FourierSeries ff = fourier_analysis(yof, H), fr = fourier_analysis(yor, H);
+    r.af0 = ff.a0;
+    r.af = std::move(ff.a);
+    r.bf = std::move(ff.b);
+    r.ar0 = fr.a0;
+    r.ar = std::move(fr.a);
+    r.br = std::move(fr.b);
   }
 
   // Vehicle response per harmonic (needs the frequency scale Omega = f*/f_v).

@@ -12,37 +12,11 @@
 #include <Eigen/Dense>
 
 #include "guideway/integrator.h"
+#include "guideway/numerics.h"
+#include "guideway/validate.h"
 
 namespace guideway {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
-
-// Largest |v| of a sampled series, refined by a parabola through the samples around the peak
-// (the same estimate the partially coupled solver uses, so the two compare like with like).
-double peak_magnitude(const std::vector<double>& v) {
-  const long n = static_cast<long>(v.size());
-  long best = 0;
-  double vmax = -1;
-  for (long i = 0; i < n; ++i) {
-    const double a = std::abs(v[i]);
-    if (a > vmax) {
-      vmax = a;
-      best = i;
-    }
-  }
-  if (best > 0 && best < n - 1) {
-    const double y0 = std::abs(v[best - 1]), y2 = std::abs(v[best + 1]);
-    const double curv = y0 - 2.0 * vmax + y2;
-    if (curv < 0) vmax -= (y0 - y2) * (y0 - y2) / (8.0 * curv);
-  }
-  return vmax;
-}
-
-double camber_at(double amplitude, double X) {
-  // Cosine camber per span, zero over the piers; the approach (X < 0) is rigid and level.
-  return (amplitude == 0.0 || X < 0.0) ? 0.0 : amplitude * 0.5 * (1.0 - std::cos(2.0 * kPi * X));
-}
 
 // Equally spaced points X(n) = X0 + n dx on the chain, with every mode's shape and antiderivative
 // on the unit the point lies on (unit u covers [u k, (u + 1) k)).
@@ -358,16 +332,13 @@ Series fourier(const std::vector<double>& y, int H, const std::vector<double>& c
 }  // namespace
 
 void CoupledProblem::validate() const {
-  auto bad = [](const std::string& field, const std::string& rule, double v) {
-    throw std::invalid_argument(field + " must be " + rule + ", got " + std::to_string(v));
-  };
-  validate_passage(k, modes, Vc, La, Lp, xi_m, camber, harmonics, steps_per_span);
+  Passage::validate();
   if (!Omega) throw std::invalid_argument("Omega is required by the coupled solver (f*/f_v > 0)");
   if (!M) throw std::invalid_argument("M is required by the coupled solver ((m_v+m_u)/(rho a l_s) >= 0)");
-  if (!(*Omega > 0) || !std::isfinite(*Omega)) bad("Omega", "> 0", *Omega);
-  if (!(*M >= 0) || !std::isfinite(*M)) bad("M", ">= 0", *M);
-  if (!(steady_tol > 0) || !std::isfinite(steady_tol)) bad("steady_tol", "> 0", steady_tol);
-  if (max_crossings < 2) bad("max_crossings", ">= 2", max_crossings);
+  check::gt("Omega", *Omega, 0.0);
+  check::ge("M", *M, 0.0);
+  check::gt("steady_tol", steady_tol, 0.0);
+  check::ge("max_crossings", max_crossings, 2);
   vehicle.validate();
 }
 

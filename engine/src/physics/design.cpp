@@ -7,11 +7,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "guideway/numerics.h"
+
 namespace guideway {
 
 namespace {
 
-using std::numbers::pi;
+constexpr double pi = kPi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string num(double v) {
@@ -210,58 +212,10 @@ DesignResult design_guideway(const DesignProblem& p, bool histories) {
     return res;
   }
 
-  // 2. Brent's method (Brent 1973, "zeroin") on [a, b].
-  double root = fb == 0 ? b : (fa == 0 ? a : b);
-  bool converged = fa == 0 || fb == 0;
-  if (!converged) {
-    double c = a, fc = fa, d = b - a, e = d;
-    while (true) {
-      if ((fb > 0) == (fc > 0)) {
-        c = a, fc = fa;
-        d = e = b - a;
-      }
-      if (std::abs(fc) < std::abs(fb)) {
-        a = b, b = c, c = a;
-        fa = fb, fb = fc, fc = fa;
-      }
-      const double tol = 2 * std::numeric_limits<double>::epsilon() * std::abs(b) +
-                         0.5 * p.vc_tolerance * std::abs(b);
-      const double m = 0.5 * (c - b);
-      if (std::abs(m) <= tol || fb == 0) {
-        converged = true;
-        break;
-      }
-      if (!budget_left()) break;
-      if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
-        double pn, q;
-        const double s = fb / fa;
-        if (a == c) {
-          pn = 2 * m * s;
-          q = 1 - s;
-        } else {
-          const double qa = fa / fc, r = fb / fc;
-          pn = s * (2 * m * qa * (qa - r) - (b - a) * (r - 1));
-          q = (qa - 1) * (r - 1) * (s - 1);
-        }
-        if (pn > 0) q = -q;
-        else pn = -pn;
-        if (2 * pn < std::min(3 * m * q - std::abs(tol * q), std::abs(e * q))) {
-          e = d;
-          d = pn / q;
-        } else {
-          d = m;
-          e = m;
-        }
-      } else {
-        d = m;
-        e = m;
-      }
-      a = b, fa = fb;
-      b += std::abs(d) > tol ? d : (m > 0 ? tol : -tol);
-      fb = g(b);
-    }
-    root = b;
-  }
+  // 2. Brent's method (numerics.h) on [a, b], within the same evaluation budget.
+  const RootResult rr = brent_root(g, a, fa, b, fb, p.vc_tolerance, budget_left);
+  const double root = rr.root;
+  const bool converged = rr.converged;
   res.iterations = static_cast<int>(res.steps.size());
   res.converged = converged;
 
