@@ -74,6 +74,7 @@ PARAMS = [
     ("steps_per_span", "Integer", B, "time steps per span crossing; default 256", 16, True, 65536, True, None),
     ("frame", "Text", R, "frame of the Fourier series: common (Appendix F) or rear; default common", None, True, None, True, ["common", "rear"]),
     ("force_threshold", "Dimensionless", B, "force variation above which the partially coupled model is flagged; default 0.15", 0, False, INF, True, None),
+    ("auto_tolerance", "Dimensionless", R, "solver auto: largest estimated relative error of the partially coupled comfort outputs kept without the coupled run; default 0.02", 0, False, INF, True, None),
     ("max_crossings", "Integer", B, "span crossings allowed to reach the periodic steady state; default 60", 2, True, 10000, True, None),
     ("steady_tol", "Dimensionless", B, "relative tolerance of the steady state; default 1e-4", 0, False, INF, True, None),
 ]

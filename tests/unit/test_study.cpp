@@ -57,26 +57,29 @@ TEST(RunCase, WithoutAFrequencyScaleVehicleOutputsAreNaN) {
   EXPECT_GT(r.outputs.at("Ym")[0], 1.0);  // Fig. 3.1: above the quasi-static 1.0 at Vc = 0.5
 }
 
-// solver auto (issue 3): the partially coupled solution's own force-variation estimate decides.
-// Vehicle A of Table 3.1 varies its forces by about 4 %, so the default 15 % keeps the cheap
-// solver and a 1 % threshold sends it to the coupled one.
-TEST(RunCase, AutoSolverSwitchesOnTheForceVariation) {
+// solver auto (issue 10, item 7): the estimated distance of the partial result from the coupled
+// one (partial_error.h) decides against auto_tolerance, and both outcomes record it. Vehicle A
+// of Table 3.1 (force variation about 4 %, which the old 15 % proxy kept on partial).
+TEST(RunCase, AutoSolverSwitchesOnThePartialErrorEstimate) {
   CaseSpec spec;
   spec.solver = "auto";
   spec.params = {{"k", 1.0},  {"Vc", 0.75}, {"Omega", 5.89}, {"M", 0.24}, {"La", 0.5},
                  {"Lp", 0.3}, {"K", 10.0},  {"Mu", 0.25}};
   CaseResult r = run_case(spec);
   ASSERT_EQ(r.status, CaseStatus::Done) << r.error;
+  const double estimate = r.outputs.at("partial_error_estimate")[0];
+  EXPECT_EQ(r.solver_used, estimate > 0.02 ? "coupled" : "partial");  // default 0.02
+  spec.params["auto_tolerance"] = 2.0 * estimate;
+  r = run_case(spec);
+  ASSERT_EQ(r.status, CaseStatus::Done) << r.error;
   EXPECT_EQ(r.solver_used, "partial");
-  const double estimate = r.outputs.at("force_variation")[0];
-  EXPECT_GT(estimate, 0.01);
-  EXPECT_LT(estimate, 0.15);
-  spec.params["force_threshold"] = 0.01;
+  EXPECT_EQ(r.outputs.at("partial_error_estimate")[0], estimate);
+  spec.params["auto_tolerance"] = 0.5 * estimate;
   r = run_case(spec);
   ASSERT_EQ(r.status, CaseStatus::Done) << r.error;
   EXPECT_EQ(r.solver_used, "coupled");
-  // The simulated variation agrees with the estimate to a few per cent here (seed section 3.5).
-  EXPECT_NEAR(r.outputs.at("force_variation")[0], estimate, 0.1 * estimate);
+  EXPECT_EQ(r.outputs.at("partial_error_estimate")[0], estimate);
+  EXPECT_EQ(r.outputs.count("crossings"), 1u);
 }
 
 TEST(RunCase, CoupledSolverFailuresAreRecorded) {

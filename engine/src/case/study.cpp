@@ -12,6 +12,7 @@
 #include "guideway/constant_force.h"
 #include "guideway/coupled.h"
 #include "guideway/design.h"
+#include "guideway/partial_error.h"
 #include "guideway/section.h"
 #include "guideway/units.h"
 
@@ -41,6 +42,10 @@ const std::vector<OutputInfo> kResponseOutputs = {
     {"Yof_max", "1", "largest downward front pad deflection, in y*", Trailing::None},
     {"Yor_max", "1", "largest downward rear pad deflection, in y*", Trailing::None},
     {"crossings", "1", "unit crossings simulated to reach the steady state (coupled solver)",
+     Trailing::None, true},
+    {"partial_error_estimate", "1",
+     "estimated relative distance of the partially coupled result from the coupled one on the "
+     "comfort outputs (solver auto; partial_error.h)",
      Trailing::None, true},
 };
 
@@ -230,23 +235,51 @@ CaseResult run_coupled(const PartialProblem& q, const ParamSet& p) {
   return r;
 }
 
+CaseResult run_partial(const PartialProblem& q) {
+  const PartialResult s = solve_partial(q);
+  CaseResult r;
+  put_partial(r, s);
+  if (q.histories) put_partial_histories(r, s, q.k);
+  r.solver_used = "partial";
+  return r;
+}
+
+// solver auto: the partially coupled result, kept when its estimated distance from the fully
+// coupled one (one force-feedback correction, partial_error.h) is within auto_tolerance on every
+// comfort output, else the coupled run. Both record the estimate.
+CaseResult run_auto(const PartialProblem& q, const ParamSet& p) {
+  if (!q.M || !q.Omega)
+    throw ParamError(q.M ? "Omega" : "M",
+                     "solver auto estimates the partial model's error from the suspension forces, "
+                     "which needs the vehicle frequency scale and mass ratio: give Omega and M (or "
+                     "fv and weight with the span's properties)");
+  PartialProblem with_histories = q;
+  with_histories.histories = true;  // the estimate's input
+  const BeamModes modes(q.k, q.mode_count());
+  const PartialResult s = solve_partial(modes, with_histories);
+  const double estimate = estimate_partial_error(modes, with_histories, s).estimate;
+  CaseResult r;
+  if (estimate > get_number(p, "auto_tolerance")) {
+    r = run_coupled(q, p);
+  } else {
+    put_partial(r, s);
+    if (q.histories) put_partial_histories(r, s, q.k);
+    r.solver_used = "partial";
+  }
+  put(r, "partial_error_estimate", estimate);
+  return r;
+}
+
 CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
   PartialProblem q = response_problem(p);
   q.histories = spec.histories;
-  if (spec.solver == "coupled") return run_coupled(q, p);
-  if (spec.solver == "auto" && !q.M)
-    throw ParamError("M", "solver auto estimates the suspension force variation, which needs the "
-                          "mass ratio: give M (or weight with the span's mass per length)");
-  const PartialResult s = solve_partial(q);
-  // solver auto (seed section 3.5): the constant-force model is adequate while the suspension
-  // forces it implies vary by less than force_threshold (15 % by default).
-  if (spec.solver == "auto" && s.force_variation > get_number(p, "force_threshold"))
-    return run_coupled(q, p);
-  CaseResult r;
-  put_partial(r, s);
-  if (spec.histories) put_partial_histories(r, s, q.k);
-  r.solver_used = "partial";
-  return r;
+  if (spec.solver == "coupled") {
+    CaseResult r = run_coupled(q, p);
+    put(r, "partial_error_estimate", kNaN);
+    return r;
+  }
+  if (spec.solver == "auto") return run_auto(q, p);
+  return run_partial(q);
 }
 
 }  // namespace

@@ -119,6 +119,11 @@ std::vector<ParamInfo> build_catalogue() {
             "force variation above which the partially coupled model is flagged (default 0.15, "
             "seed 3.5)",
             0, false),
+      entry("auto_tolerance", Q::Dimensionless, R,
+            "solver auto: largest estimated relative error of the partially coupled comfort "
+            "outputs (Ym, rms per harmonic, peak accelerations) kept without the coupled run "
+            "(default 0.02)",
+            0, false),
       entry("max_crossings", Q::Integer, B,
             "span crossings allowed to reach the periodic steady state (default 60)", 2, true,
             10000),
@@ -677,6 +682,8 @@ ParamSet complete_parameters(std::string_view study, std::string_view solver, co
   put_default(out, "force_threshold", 0.15);
   put_default(out, "max_crossings", 60.0);
   put_default(out, "steady_tol", 1e-4);
+  // Only auto reads it (and a default for every solver would change every case id).
+  if (solver == "auto" && study != "design") put_default(out, "auto_tolerance", 0.02);
   const bool design = study == "design";
   const bool derive_span = design || out.count("height") > 0;
   if (derive_span) {
