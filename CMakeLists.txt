@@ -37,13 +37,21 @@ add_custom_target(guideway_version
   BYPRODUCTS ${GUIDEWAY_VERSION_SOURCE}
   COMMENT "Stamping the git commit")
 
+# The physics library (numerics/ + physics/): pure kernels, Eigen only; no yaml-cpp, HDF5 or TBB.
+file(GLOB_RECURSE GUIDEWAY_PHYSICS_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/engine/src/numerics/*.cpp ${CMAKE_SOURCE_DIR}/engine/src/physics/*.cpp)
+add_library(guideway_physics STATIC ${GUIDEWAY_PHYSICS_SOURCES})
+target_include_directories(guideway_physics PUBLIC ${CMAKE_SOURCE_DIR}/engine/include)
+target_link_libraries(guideway_physics PUBLIC Eigen3::Eigen PRIVATE guideway_warnings)
+
 file(GLOB_RECURSE GUIDEWAY_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/src/*.cpp)
+list(FILTER GUIDEWAY_CORE_SOURCES EXCLUDE REGEX "/engine/src/(numerics|physics)/")
 add_library(guideway_core STATIC ${GUIDEWAY_CORE_SOURCES} ${GUIDEWAY_VERSION_SOURCE})
 add_dependencies(guideway_core guideway_version)
 target_include_directories(guideway_core PUBLIC ${CMAKE_SOURCE_DIR}/engine/include)
 target_include_directories(guideway_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(guideway_core
-  PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES}
+  PUBLIC guideway_physics Eigen3::Eigen yaml-cpp TBB::tbb ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES}
   PRIVATE guideway_warnings)
 target_compile_definitions(guideway_core PUBLIC ${HDF5_DEFINITIONS})
 

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "guideway/design.h"
+#include "guideway/design_case.h"
 
 namespace {
 

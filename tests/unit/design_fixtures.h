@@ -2,7 +2,7 @@
 // vehicles, converted to SI with exact unit factors (so the tests do not depend on units.cpp).
 #pragma once
 
-#include "guideway/design.h"
+#include "guideway/design_case.h"
 
 namespace guideway::testing {
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "guideway/comfort.h"
+#include "guideway/spec_text.h"
 #include "guideway/units.h"
 
 namespace guideway {

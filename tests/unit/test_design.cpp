@@ -12,7 +12,7 @@
 
 #include "csv.h"
 #include "design_fixtures.h"
-#include "guideway/design.h"
+#include "guideway/design_case.h"
 
 namespace guideway {
 namespace {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "guideway/section.h"
+#include "guideway/spec_text.h"
 
 namespace guideway {
 namespace {

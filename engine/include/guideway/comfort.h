@@ -49,9 +49,4 @@ struct ComfortSpec {
 // Names of the built-in specifications.
 const std::vector<std::string>& comfort_names();
 
-// Reads the canonical text form of the `comfort` key: a built-in name, or a JSON/YAML flow map
-// {"table": [[Hz, m/s^2], ...]} with SI numbers. Throws std::invalid_argument with a message
-// naming what was expected (unknown name, malformed or non-monotone table).
-ComfortSpec comfort_from_text(std::string_view text, double scale = 1.0);
-
 }  // namespace guideway

@@ -30,9 +30,7 @@
 #include "guideway/beam_modes.h"
 #include "guideway/comfort.h"
 #include "guideway/constant_force.h"
-#include "guideway/params.h"
 #include "guideway/section.h"
-#include "guideway/study.h"
 #include "guideway/vehicle.h"
 
 namespace guideway {
@@ -129,18 +127,5 @@ DesignStep design_step(const BeamModes& modes, const DesignProblem& problem, dou
 // cannot reach or without a fixed point in [vc_min, vc_max] is returned with ok = false and
 // the reason in `error`. `histories` keeps the final solve's time histories.
 DesignResult design_guideway(const DesignProblem& problem, bool histories = false);
-
-// From a completed design ParamSet (contract names, canonical SI values) to the problem.
-// Throws ParamError / std::invalid_argument naming the key.
-DesignProblem design_problem_from_params(const ParamSet& completed);
-
-// The design study's outputs: contract.md's list first, then the extras (worst_check_ratio,
-// camber band ratios, per-harmonic accelerations ...), with units and long names.
-const std::vector<OutputInfo>& design_outputs();
-
-// One design case for the sweep runner and `guideway case study=design`: never throws; a bad
-// parameter or an unreachable design is a failed result with its message. Outputs by the
-// names of design_outputs(), SI.
-CaseResult run_design_case(const ParamSet& completed, bool histories);
 
 }  // namespace guideway

@@ -74,10 +74,4 @@ class SectionFamily {
   std::vector<double> th_, tlogI_, tloga_, dlogI_, dloga_;
 };
 
-// Reads the canonical text form of the `section` key: "twin_i_beam", "single_i", "box", a map
-// {"family": "box"|"single_i"|"twin_i_beam", "width"/"flange_width", "flange_thickness",
-// "web_thickness", "max_height": m} or {"table": [[h m, I m^4, area m^2], ...]}. Throws
-// std::invalid_argument naming the problem (unknown family, unknown key, non-monotone table).
-SectionFamily section_from_text(std::string_view text);
-
 }  // namespace guideway

@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "guideway/design.h"
+#include "guideway/design_case.h"
 
 namespace guideway {
 

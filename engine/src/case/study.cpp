@@ -11,7 +11,7 @@
 
 #include "guideway/constant_force.h"
 #include "guideway/coupled.h"
-#include "guideway/design.h"
+#include "guideway/design_case.h"
 #include "guideway/section.h"
 #include "guideway/units.h"
 

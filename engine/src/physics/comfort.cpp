@@ -1,8 +1,6 @@
 // Comfort specifications: see comfort.h for the definitions and their sources.
 #include "guideway/comfort.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -93,46 +91,6 @@ void ComfortSpec::validate() const {
       throw std::invalid_argument("comfort table: frequencies must be strictly increasing (row " +
                                   std::to_string(i + 1) + ")");
   }
-}
-
-ComfortSpec comfort_from_text(std::string_view text, double scale) {
-  ComfortSpec spec;
-  spec.scale = scale;
-  const std::string s(text);
-  if (s == "dot-tlv-1975") {
-    spec.kind = ComfortKind::DotTlv1975;
-  } else if (s == "iso2631-1974-reduced-comfort" || s == "iso-2631-1974-1h") {
-    spec.kind = ComfortKind::Iso2631_1974_1h;
-  } else if (s == "none") {
-    spec.kind = ComfortKind::None;
-  } else {
-    YAML::Node node;
-    try {
-      node = YAML::Load(s);
-    } catch (const YAML::Exception&) {
-      node = YAML::Node();
-    }
-    if (!node.IsMap()) {
-      throw std::invalid_argument("comfort: unknown specification \"" + s +
-                                  "\"; expected dot-tlv-1975, iso2631-1974-reduced-comfort, none or "
-                                  "{\"table\": [[Hz, m/s^2], ...]}");
-    }
-    if (!node["table"] || !node["table"].IsSequence() || node.size() != 1)
-      throw std::invalid_argument(
-          "comfort: a table must be {\"table\": [[Hz, m/s^2], ...]} and nothing else");
-    spec.kind = ComfortKind::Table;
-    for (const auto& row : node["table"]) {
-      if (!row.IsSequence() || row.size() != 2)
-        throw std::invalid_argument("comfort table: each row must be [Hz, m/s^2]");
-      try {
-        spec.table.emplace_back(row[0].as<double>(), row[1].as<double>());
-      } catch (const YAML::Exception&) {
-        throw std::invalid_argument("comfort table: each row must be two numbers [Hz, m/s^2]");
-      }
-    }
-  }
-  spec.validate();
-  return spec;
 }
 
 }  // namespace guideway

@@ -40,6 +40,266 @@ HoldStep first_order_hold(double w, double zeta, double dt) {
   return h;
 }
 
+
+// ---- Stage 1: the passage. Modal coordinates of one unit while the vehicle crosses it. ----
+
+// Front pad mid-point positions s_n = n h, from the pad's leading edge reaching the unit
+// (s = -Lp/2) until the rear pad has left it (s = k + La + Lp/2). Every s = j h on the steady
+// window is a grid point, so the chain is assembled without interpolation.
+struct PassageGrid {
+  int k = 1, nm = 1;
+  double h = 0;          // step in s (spans)
+  long n_start = 0;      // first grid index (s = n_start h <= 0)
+  long points = 0;       // grid points n_start .. n_start + points - 1
+  double dtau = 0;       // step in tau = omega* t
+  double s(long n) const { return static_cast<double>(n + n_start) * h; }
+};
+
+PassageGrid passage_grid(const BeamModes& modes, const PartialProblem& p) {
+  PassageGrid g;
+  g.k = p.k;
+  g.nm = modes.size();
+  const int N = p.steps_per_span;
+  g.h = 1.0 / N;
+  g.n_start = -static_cast<long>(std::ceil(0.5 * p.Lp * N - 1e-9));
+  const long n_end = static_cast<long>(std::ceil((p.k + p.La + 0.5 * p.Lp) * N - 1e-9)) + 1;
+  g.points = n_end - g.n_start + 1;
+  g.dtau = 2.0 * kPi * g.h / p.Vc;
+  return g;
+}
+
+// Modal forces of the two pads, -1/4 [psi_m(X_f) + psi_m(X_r)] (each pad carries W/2), on the
+// grid: pad averages from the antiderivative at the four pad edges, or point values.
+class PadForcing {
+ public:
+  PadForcing(const BeamModes& modes, const PartialProblem& p, const PassageGrid& g)
+      : nm_(g.nm), Lp_(p.Lp), pads_(p.Lp > 0) {
+    const double x_first = static_cast<double>(g.n_start) * g.h;
+    if (pads_) {
+      for (double off : {0.5 * p.Lp, -0.5 * p.Lp, -p.La + 0.5 * p.Lp, -p.La - 0.5 * p.Lp})
+        edges_.emplace_back(modes, x_first + off, g.h, ShapeSampler::kIntegral);
+    } else {
+      for (double off : {0.0, -p.La}) edges_.emplace_back(modes, x_first + off, g.h, ShapeSampler::kShape);
+    }
+    for (auto& e : edges_) e.seek(0);
+  }
+  void next() {
+    for (auto& e : edges_) e.next();
+  }
+  void evaluate(std::vector<double>& f) const {
+    for (int m = 0; m < nm_; ++m) {
+      double psi;
+      if (pads_) {
+        psi = (edges_[0].integral()[m] - edges_[1].integral()[m] + edges_[2].integral()[m] -
+               edges_[3].integral()[m]) /
+              Lp_;
+      } else {
+        psi = edges_[0].shape()[m] + edges_[1].shape()[m];
+      }
+      f[m] = -0.25 * psi;
+    }
+  }
+
+ private:
+  int nm_;
+  double Lp_;
+  bool pads_;
+  std::vector<ShapeSampler> edges_;
+};
+
+// Modal coordinates a_m at every grid point (point-major: alpha[n * nm + m]).
+struct ModalHistory {
+  PassageGrid grid;
+  std::vector<double> alpha;
+  const double* at(long n) const { return &alpha[static_cast<std::size_t>(n) * grid.nm]; }
+};
+
+ModalHistory integrate_passage(const BeamModes& modes, const PartialProblem& p) {
+  ModalHistory hist;
+  hist.grid = passage_grid(modes, p);
+  const PassageGrid& g = hist.grid;
+  std::vector<HoldStep> hold(g.nm);
+  for (int m = 0; m < g.nm; ++m)
+    hold[m] = first_order_hold(modes.mode(m).frequency_ratio, p.xi_m, g.dtau);
+  PadForcing forcing(modes, p, g);
+  std::vector<double> force(g.nm), force_next(g.nm);
+  forcing.evaluate(force);
+  hist.alpha.assign(static_cast<std::size_t>(g.points) * g.nm, 0.0);
+  std::vector<Eigen::Vector2d> state(g.nm, Eigen::Vector2d::Zero());
+  for (long n = 1; n < g.points; ++n) {
+    forcing.next();
+    forcing.evaluate(force_next);
+    double* a = &hist.alpha[static_cast<std::size_t>(n) * g.nm];
+    for (int m = 0; m < g.nm; ++m) {
+      const HoldStep& hs = hold[m];
+      state[m] = hs.Phi * state[m] + hs.G0 * force[m] + hs.G1 * force_next[m];
+      a[m] = state[m](0);
+    }
+    force.swap(force_next);
+  }
+  return hist;
+}
+
+// ---- Stage 2: the guideway. Mid-span deflection and moment of every span over the passage. ----
+
+struct MidspanHistory {
+  long points = 0;
+  std::vector<double> y, m;  // span-major: [span * points + n]; moments in 2 W l_s / pi^2
+};
+
+MidspanHistory midspan_history(const BeamModes& modes, const ModalHistory& hist) {
+  const int k = hist.grid.k, nm = hist.grid.nm;
+  const long points = hist.grid.points;
+  std::vector<double> phi_mid(static_cast<std::size_t>(k) * nm), curv_mid(phi_mid.size());
+  for (int i = 0; i < k; ++i)
+    for (int m = 0; m < nm; ++m) {
+      phi_mid[i * nm + m] = modes.shape(m, i + 0.5);
+      curv_mid[i * nm + m] = modes.curvature(m, i + 0.5);
+    }
+  MidspanHistory mh;
+  mh.points = points;
+  mh.y.resize(static_cast<std::size_t>(points) * k);
+  mh.m.resize(mh.y.size());
+  for (long n = 0; n < points; ++n) {
+    const double* a = hist.at(n);
+    for (int i = 0; i < k; ++i) {
+      double y = 0, c = 0;
+      for (int m = 0; m < nm; ++m) {
+        y += a[m] * phi_mid[i * nm + m];
+        c += a[m] * curv_mid[i * nm + m];
+      }
+      mh.y[static_cast<std::size_t>(i) * points + n] = y;
+      mh.m[static_cast<std::size_t>(i) * points + n] = -c / (kPi * kPi);  // M = -EI y''
+    }
+  }
+  return mh;
+}
+
+void midspan_maxima(const MidspanHistory& mh, PartialResult& r) {
+  const int k = static_cast<int>(mh.y.size() / static_cast<std::size_t>(mh.points));
+  r.Ym_span.resize(k);
+  r.Mtm_span.resize(k);
+  for (int i = 0; i < k; ++i) {
+    r.Ym_span[i] = peak_magnitude(&mh.y[static_cast<std::size_t>(i) * mh.points], mh.points);
+    r.Mtm_span[i] = peak_magnitude(&mh.m[static_cast<std::size_t>(i) * mh.points], mh.points);
+    r.Ym = std::max(r.Ym, r.Ym_span[i]);
+    r.Mtm = std::max(r.Mtm, r.Mtm_span[i]);
+  }
+}
+
+// ---- Stage 3: the chain. Steady deflections under the pad mid-points on the endless chain of
+// identical units, front position s in [0, k), with camber. ----
+
+struct PadDeflections {
+  std::vector<double> front, rear;
+  long period() const { return static_cast<long>(front.size()); }
+};
+
+PadDeflections chain_deflections(const BeamModes& modes, const PartialProblem& p,
+                                 const ModalHistory& hist) {
+  const int k = p.k, nm = hist.grid.nm;
+  const double h = hist.grid.h;
+  const long n_start = hist.grid.n_start;
+  const long period = static_cast<long>(k) * p.steps_per_span;
+  PadDeflections d;
+  d.front.resize(period);
+  d.rear.resize(period);
+  ShapeSampler front(modes, 0.0, h, ShapeSampler::kShape), rear(modes, -p.La, h, ShapeSampler::kShape);
+  for (long j = 0; j < period; ++j) {
+    front.seek(j);
+    const double* af = hist.at(j - n_start);
+    double y = 0;
+    for (int m = 0; m < nm; ++m) y += af[m] * front.shape()[m];
+    d.front[j] = y + camber_at(p.camber, static_cast<double>(j) * h);
+    // The rear pad is on unit u; that unit responds as unit 0 did when the front pad was u*k back.
+    const long u = static_cast<long>(std::floor((static_cast<double>(j) * h - p.La) / k + 1e-12));
+    const long idx = j - u * period;
+    rear.seek(idx);
+    const double* ar = hist.at(idx - n_start);
+    y = 0;
+    for (int m = 0; m < nm; ++m) y += ar[m] * rear.shape()[m];
+    d.rear[j] = y + camber_at(p.camber, static_cast<double>(idx) * h - p.La);
+  }
+  return d;
+}
+
+// ---- Stage 4: Fourier series of the pad deflections over one unit (period k spans). ----
+
+void fourier_stage(const PadDeflections& d, int H, PartialResult& r) {
+  r.Yof_max = -1e300;
+  r.Yor_max = -1e300;
+  for (long j = 0; j < d.period(); ++j) {
+    r.Yof_max = std::max(r.Yof_max, -d.front[j]);
+    r.Yor_max = std::max(r.Yor_max, -d.rear[j]);
+  }
+  FourierSeries ff = fourier_analysis(d.front, H), fr = fourier_analysis(d.rear, H);
+  r.af0 = ff.a0;
+  r.af = std::move(ff.a);
+  r.bf = std::move(ff.b);
+  r.ar0 = fr.a0;
+  r.ar = std::move(fr.a);
+  r.br = std::move(fr.b);
+}
+
+// ---- Stage 5: the vehicle. Response per harmonic from the transfer functions (vehicle.h). ----
+
+void vehicle_stage(const PartialProblem& p, long period, PartialResult& r) {
+  const int H = static_cast<int>(r.af.size()), k = p.k;
+  r.has_vehicle = true;
+  const double g_per_unit = p.M ? 2.0 * *p.M / (*p.Omega * *p.Omega) : 0.0;  // omega_v^2 y*/g
+  r.has_mass_ratio = p.M.has_value();
+  std::vector<std::complex<double>> acc_f(H), acc_r(H), frc_f(H), frc_r(H);
+  r.freq_ratio.resize(H);
+  r.rms_front.resize(H);
+  r.rms_rear.resize(H);
+  for (int i = 1; i <= H; ++i) {
+    const double w = i * p.Vc * *p.Omega / k;
+    r.freq_ratio[i - 1] = w;
+    const Transfer th = transfer(p.vehicle, Mode2D::Heave, w);
+    const Transfer tp = transfer(p.vehicle, Mode2D::Pitch, w);
+    const std::complex<double> yf(r.af[i - 1], -r.bf[i - 1]), yr(r.ar[i - 1], -r.br[i - 1]);
+    const std::complex<double> ys = 0.5 * (yf + yr), ya = 0.5 * (yf - yr);
+    acc_f[i - 1] = th.body * ys + tp.body * ya;
+    acc_r[i - 1] = th.body * ys - tp.body * ya;
+    r.rms_front[i - 1] = std::abs(acc_f[i - 1]) / std::sqrt(2.0);
+    r.rms_rear[i - 1] = std::abs(acc_r[i - 1]) / std::sqrt(2.0);
+    // Suspension force variation (seed eqs. 3.1-3.2): body heave + pitch inertia and the
+    // unsprung inertia, relative to the static share W/2, in units of g.
+    const std::complex<double> heave = th.body * ys, pitch = (p.vehicle.Iv / 3.0) * tp.body * ya;
+    const std::complex<double> uf = th.unsprung * ys + tp.unsprung * ya;
+    const std::complex<double> ur = th.unsprung * ys - tp.unsprung * ya;
+    const double scale = g_per_unit / (1.0 + p.vehicle.Mu);
+    frc_f[i - 1] = (heave + pitch + p.vehicle.Mu * uf) * scale;
+    frc_r[i - 1] = (heave - pitch + p.vehicle.Mu * ur) * scale;
+  }
+  // Peaks from 32 samples per period of the highest harmonic, refined by a parabola.
+  const long P = std::max<long>(64, 32L * H);
+  const std::vector<double> hf = harmonic_series(acc_f, P), hr = harmonic_series(acc_r, P);
+  r.peak_accel_front = peak_magnitude(hf.data(), P);
+  r.peak_accel_rear = peak_magnitude(hr.data(), P);
+  if (p.M) {
+    r.peak_accel_front_g = r.peak_accel_front * g_per_unit;
+    r.peak_accel_rear_g = r.peak_accel_rear * g_per_unit;
+    const std::vector<double> ff = harmonic_series(frc_f, P), fr = harmonic_series(frc_r, P);
+    r.force_variation = std::max(peak_magnitude(ff.data(), P), peak_magnitude(fr.data(), P));
+  }
+  if (p.histories) {  // on the same front-position grid as the deflection histories
+    r.accel_front = harmonic_series(acc_f, period);
+    r.accel_rear = harmonic_series(acc_r, period);
+  }
+}
+
+// The rear pad's coefficients in its own frame (shifted by La).
+void to_rear_pad_frame(const PartialProblem& p, PartialResult& r) {
+  const int H = static_cast<int>(r.ar.size());
+  for (int i = 1; i <= H; ++i) {
+    const double th = 2.0 * kPi * i * p.La / p.k;
+    const double a = r.ar[i - 1], b = r.br[i - 1];
+    r.ar[i - 1] = a * std::cos(th) + b * std::sin(th);
+    r.br[i - 1] = b * std::cos(th) - a * std::sin(th);
+  }
+}
+
 }  // namespace
 
 void PartialProblem::validate() const {
@@ -59,195 +319,22 @@ PartialResult solve_partial(const BeamModes& modes, const PartialProblem& p) {
   if (modes.spans() != p.k)
     throw std::invalid_argument("beam modes are for " + std::to_string(modes.spans()) +
                                 " spans, the problem has k = " + std::to_string(p.k));
-  const int k = p.k;
-  const int nm = modes.size();
-  const int N = p.steps_per_span;
-  const double h = 1.0 / N;
-  const int H = p.harmonics > 0 ? p.harmonics : 2 * k;
-
-  // Front pad mid-point positions s_n = n h, from the pad's leading edge reaching the unit
-  // (s = -Lp/2) until the rear pad has left it (s = k + La + Lp/2). Every s = j h on the steady
-  // window is a grid point, so the chain is assembled without interpolation.
-  const long n_start = -static_cast<long>(std::ceil(0.5 * p.Lp * N - 1e-9));
-  const long n_end = static_cast<long>(std::ceil((k + p.La + 0.5 * p.Lp) * N - 1e-9)) + 1;
-  const long points = n_end - n_start + 1;
-  const double dtau = 2.0 * kPi * h / p.Vc;
-
-  std::vector<HoldStep> hold(nm);
-  for (int m = 0; m < nm; ++m)
-    hold[m] = first_order_hold(modes.mode(m).frequency_ratio, p.xi_m, dtau);
-
-  // Samplers at the pad edges (finite pads) or pad mid-points (point forces).
-  const double x_first = static_cast<double>(n_start) * h;
-  std::vector<ShapeSampler> edges;
-  const bool pads = p.Lp > 0;
-  if (pads) {
-    for (double off : {0.5 * p.Lp, -0.5 * p.Lp, -p.La + 0.5 * p.Lp, -p.La - 0.5 * p.Lp})
-      edges.emplace_back(modes, x_first + off, h, ShapeSampler::kIntegral);
-  } else {
-    for (double off : {0.0, -p.La}) edges.emplace_back(modes, x_first + off, h, ShapeSampler::kShape);
-  }
-  std::vector<double> force(nm), force_next(nm);
-  auto evaluate_force = [&](std::vector<double>& f) {
-    for (int m = 0; m < nm; ++m) {
-      double psi;
-      if (pads) {
-        psi = (edges[0].integral()[m] - edges[1].integral()[m] + edges[2].integral()[m] -
-               edges[3].integral()[m]) /
-              p.Lp;
-      } else {
-        psi = edges[0].shape()[m] + edges[1].shape()[m];
-      }
-      f[m] = -0.25 * psi;  // -1/4 [psi(X_f) + psi(X_r)]: each pad carries W/2
-    }
-  };
-  for (auto& e : edges) e.seek(0);
-  evaluate_force(force);
-
-  std::vector<double> alpha(static_cast<std::size_t>(points) * nm, 0.0);
-  std::vector<Eigen::Vector2d> state(nm, Eigen::Vector2d::Zero());
-  for (long n = 1; n < points; ++n) {
-    for (auto& e : edges) e.next();
-    evaluate_force(force_next);
-    double* a = &alpha[static_cast<std::size_t>(n) * nm];
-    for (int m = 0; m < nm; ++m) {
-      const HoldStep& hs = hold[m];
-      state[m] = hs.Phi * state[m] + hs.G0 * force[m] + hs.G1 * force_next[m];
-      a[m] = state[m](0);
-    }
-    force.swap(force_next);
-  }
-
+  const ModalHistory passage = integrate_passage(modes, p);
+  const MidspanHistory midspan = midspan_history(modes, passage);
   PartialResult r;
-  // Mid-span deflection and moment of every span over the passage.
-  std::vector<double> phi_mid(static_cast<std::size_t>(k) * nm), curv_mid(phi_mid.size());
-  for (int i = 0; i < k; ++i)
-    for (int m = 0; m < nm; ++m) {
-      phi_mid[i * nm + m] = modes.shape(m, i + 0.5);
-      curv_mid[i * nm + m] = modes.curvature(m, i + 0.5);
-    }
-  std::vector<double> ymid(static_cast<std::size_t>(points) * k), mmid(ymid.size());
-  for (long n = 0; n < points; ++n) {
-    const double* a = &alpha[static_cast<std::size_t>(n) * nm];
-    for (int i = 0; i < k; ++i) {
-      double y = 0, c = 0;
-      for (int m = 0; m < nm; ++m) {
-        y += a[m] * phi_mid[i * nm + m];
-        c += a[m] * curv_mid[i * nm + m];
-      }
-      ymid[static_cast<std::size_t>(i) * points + n] = y;
-      mmid[static_cast<std::size_t>(i) * points + n] = -c / (kPi * kPi);
-    }
-  }
-  r.Ym_span.resize(k);
-  r.Mtm_span.resize(k);
-  for (int i = 0; i < k; ++i) {
-    r.Ym_span[i] = peak_magnitude(&ymid[static_cast<std::size_t>(i) * points], points);
-    r.Mtm_span[i] = peak_magnitude(&mmid[static_cast<std::size_t>(i) * points], points);
-    r.Ym = std::max(r.Ym, r.Ym_span[i]);
-    r.Mtm = std::max(r.Mtm, r.Mtm_span[i]);
-  }
-
-  // Steady deflections at the pad mid-points on the endless chain, front position s in [0, k).
-  const long period = static_cast<long>(k) * N;
-  std::vector<double> yof(period), yor(period);
-  ShapeSampler front(modes, 0.0, h, ShapeSampler::kShape), rear(modes, -p.La, h, ShapeSampler::kShape);
-  for (long j = 0; j < period; ++j) {
-    front.seek(j);
-    const double* af = &alpha[static_cast<std::size_t>(j - n_start) * nm];
-    double y = 0;
-    for (int m = 0; m < nm; ++m) y += af[m] * front.shape()[m];
-    yof[j] = y + camber_at(p.camber, static_cast<double>(j) * h);
-    // The rear pad is on unit u; that unit responds as unit 0 did when the front pad was u*k back.
-    const long u = static_cast<long>(std::floor((static_cast<double>(j) * h - p.La) / k + 1e-12));
-    const long idx = j - u * period;
-    rear.seek(idx);
-    const double* ar = &alpha[static_cast<std::size_t>(idx - n_start) * nm];
-    y = 0;
-    for (int m = 0; m < nm; ++m) y += ar[m] * rear.shape()[m];
-    yor[j] = y + camber_at(p.camber, static_cast<double>(idx) * h - p.La);
-  }
-  r.Yof_max = -1e300;
-  r.Yor_max = -1e300;
-  for (long j = 0; j < period; ++j) {
-    r.Yof_max = std::max(r.Yof_max, -yof[j]);
-    r.Yor_max = std::max(r.Yor_max, -yor[j]);
-  }
-
-  // Fourier series over one unit (period k spans), both pads in the common frame.
-  {
-    FourierSeries ff = fourier_analysis(yof, H), fr = fourier_analysis(yor, H);
-    r.af0 = ff.a0;
-    r.af = std::move(ff.a);
-    r.bf = std::move(ff.b);
-    r.ar0 = fr.a0;
-    r.ar = std::move(fr.a);
-    r.br = std::move(fr.b);
-  }
-
-  // Vehicle response per harmonic (needs the frequency scale Omega = f*/f_v).
-  if (p.Omega) {
-    r.has_vehicle = true;
-    const double g_per_unit = p.M ? 2.0 * *p.M / (*p.Omega * *p.Omega) : 0.0;  // omega_v^2 y*/g
-    r.has_mass_ratio = p.M.has_value();
-    std::vector<std::complex<double>> acc_f(H), acc_r(H), frc_f(H), frc_r(H);
-    r.freq_ratio.resize(H);
-    r.rms_front.resize(H);
-    r.rms_rear.resize(H);
-    for (int i = 1; i <= H; ++i) {
-      const double w = i * p.Vc * *p.Omega / k;
-      r.freq_ratio[i - 1] = w;
-      const Transfer th = transfer(p.vehicle, Mode2D::Heave, w);
-      const Transfer tp = transfer(p.vehicle, Mode2D::Pitch, w);
-      const std::complex<double> yf(r.af[i - 1], -r.bf[i - 1]), yr(r.ar[i - 1], -r.br[i - 1]);
-      const std::complex<double> ys = 0.5 * (yf + yr), ya = 0.5 * (yf - yr);
-      acc_f[i - 1] = th.body * ys + tp.body * ya;
-      acc_r[i - 1] = th.body * ys - tp.body * ya;
-      r.rms_front[i - 1] = std::abs(acc_f[i - 1]) / std::sqrt(2.0);
-      r.rms_rear[i - 1] = std::abs(acc_r[i - 1]) / std::sqrt(2.0);
-      // Suspension force variation (seed eqs. 3.1-3.2): body heave + pitch inertia and the
-      // unsprung inertia, relative to the static share W/2, in units of g.
-      const std::complex<double> heave = th.body * ys, pitch = (p.vehicle.Iv / 3.0) * tp.body * ya;
-      const std::complex<double> uf = th.unsprung * ys + tp.unsprung * ya;
-      const std::complex<double> ur = th.unsprung * ys - tp.unsprung * ya;
-      const double scale = g_per_unit / (1.0 + p.vehicle.Mu);
-      frc_f[i - 1] = (heave + pitch + p.vehicle.Mu * uf) * scale;
-      frc_r[i - 1] = (heave - pitch + p.vehicle.Mu * ur) * scale;
-    }
-    // Peaks from 32 samples per period of the highest harmonic, refined by a parabola.
-    const long P = std::max<long>(64, 32L * H);
-    const std::vector<double> hf = harmonic_series(acc_f, P), hr = harmonic_series(acc_r, P);
-    r.peak_accel_front = peak_magnitude(hf.data(), P);
-    r.peak_accel_rear = peak_magnitude(hr.data(), P);
-    if (p.M) {
-      r.peak_accel_front_g = r.peak_accel_front * g_per_unit;
-      r.peak_accel_rear_g = r.peak_accel_rear * g_per_unit;
-      const std::vector<double> ff = harmonic_series(frc_f, P), fr = harmonic_series(frc_r, P);
-      r.force_variation = std::max(peak_magnitude(ff.data(), P), peak_magnitude(fr.data(), P));
-    }
-    if (p.histories) {  // on the same front-position grid as the deflection histories
-      r.accel_front = harmonic_series(acc_f, period);
-      r.accel_rear = harmonic_series(acc_r, period);
-    }
-  }
-
-  if (p.frame == FourierFrame::RearPad) {
-    for (int i = 1; i <= H; ++i) {
-      const double th = 2.0 * kPi * i * p.La / k;
-      const double a = r.ar[i - 1], b = r.br[i - 1];
-      r.ar[i - 1] = a * std::cos(th) + b * std::sin(th);
-      r.br[i - 1] = b * std::cos(th) - a * std::sin(th);
-    }
-  }
-
+  midspan_maxima(midspan, r);
+  const PadDeflections pads = chain_deflections(modes, p, passage);
+  fourier_stage(pads, p.harmonic_count(), r);
+  if (p.Omega) vehicle_stage(p, pads.period(), r);
+  if (p.frame == FourierFrame::RearPad) to_rear_pad_frame(p, r);
   if (p.histories) {
-    r.s.resize(period);
-    for (long j = 0; j < period; ++j) r.s[j] = static_cast<double>(j) * h;
-    r.Yof = yof;
-    r.Yor = yor;
-    r.passage_s.resize(points);
-    for (long n = 0; n < points; ++n) r.passage_s[n] = static_cast<double>(n + n_start) * h;
-    r.midspan_deflection = ymid;
+    r.s.resize(pads.period());
+    for (long j = 0; j < pads.period(); ++j) r.s[j] = static_cast<double>(j) * passage.grid.h;
+    r.Yof = pads.front;
+    r.Yor = pads.rear;
+    r.passage_s.resize(passage.grid.points);
+    for (long n = 0; n < passage.grid.points; ++n) r.passage_s[n] = passage.grid.s(n);
+    r.midspan_deflection = midspan.y;
   }
   return r;
 }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "guideway/numerics.h"
+#include "guideway/units.h"
 
 namespace guideway {
 
@@ -170,70 +171,55 @@ DesignStep design_step(const BeamModes& modes, const DesignProblem& p, double Vc
   return st;
 }
 
-DesignResult design_guideway(const DesignProblem& p, bool histories) {
-  p.validate();
-  const BeamModes modes(p.k, p.modes > 0 ? p.modes : p.k);
-  DesignResult res;
+namespace {
 
-  auto g = [&](double Vc) {
-    res.steps.push_back(design_step(modes, p, Vc));
-    return Vc - res.steps.back().Vc_next;
-  };
-  auto budget_left = [&] { return static_cast<int>(res.steps.size()) < p.max_iterations; };
+// g(Vc) = Vc - Vc_next(Vc): every evaluation is a design step, kept in order, within the budget.
+struct FixedPointResidual {
+  const BeamModes& modes;
+  const DesignProblem& p;
+  std::vector<DesignStep>& steps;
+  double operator()(double Vc) {
+    steps.push_back(design_step(modes, p, Vc));
+    return Vc - steps.back().Vc_next;
+  }
+  bool budget_left() const { return static_cast<int>(steps.size()) < p.max_iterations; }
+};
 
-  // 1. Bracket a sign change of g. The first move is the report's fixed-point step
-  //    (Vc <- Vc_next), then geometric steps (x1.6) in the same direction up to the bounds.
-  double a = std::clamp(p.vc_initial, p.vc_min, p.vc_max);
-  double fa = g(a);
-  double b = a, fb = fa;
-  bool bracketed = fa == 0;
-  if (!bracketed) {
-    const bool up = fa < 0;  // Vc < Vc_next: the fixed point lies above
-    double x = std::clamp(res.steps.back().Vc_next, p.vc_min, p.vc_max);
-    if ((up && x <= a) || (!up && x >= a)) x = up ? std::min(a * 1.6, p.vc_max) : std::max(a / 1.6, p.vc_min);
-    while (budget_left()) {
-      b = x;
-      fb = g(b);
-      if (fb == 0 || (fa < 0) != (fb < 0)) {
-        bracketed = true;
-        break;
-      }
-      a = b, fa = fb;
-      if (x == (up ? p.vc_max : p.vc_min)) break;
-      x = up ? std::min(x * 1.6, p.vc_max) : std::max(x / 1.6, p.vc_min);
+struct Bracket {
+  double a = 0, fa = 0, b = 0, fb = 0;
+  bool found = false;
+};
+
+// Stage 1: bracket a sign change of g. The first move is the report's fixed-point step
+// (Vc <- Vc_next), then geometric steps (x1.6) in the same direction up to the bounds.
+Bracket bracket_fixed_point(FixedPointResidual& g) {
+  const DesignProblem& p = g.p;
+  Bracket br;
+  br.a = std::clamp(p.vc_initial, p.vc_min, p.vc_max);
+  br.fa = g(br.a);
+  br.b = br.a, br.fb = br.fa;
+  br.found = br.fa == 0;
+  if (br.found) return br;
+  const bool up = br.fa < 0;  // Vc < Vc_next: the fixed point lies above
+  double x = std::clamp(g.steps.back().Vc_next, p.vc_min, p.vc_max);
+  if ((up && x <= br.a) || (!up && x >= br.a))
+    x = up ? std::min(br.a * 1.6, p.vc_max) : std::max(br.a / 1.6, p.vc_min);
+  while (g.budget_left()) {
+    br.b = x;
+    br.fb = g(br.b);
+    if (br.fb == 0 || (br.fa < 0) != (br.fb < 0)) {
+      br.found = true;
+      break;
     }
+    br.a = br.b, br.fa = br.fb;
+    if (x == (up ? p.vc_max : p.vc_min)) break;
+    x = up ? std::min(x * 1.6, p.vc_max) : std::max(x / 1.6, p.vc_min);
   }
-  res.iterations = static_cast<int>(res.steps.size());
-  if (!bracketed) {
-    res.ok = false;
-    res.error = "no fixed point of the crossing frequency ratio Vc in [" + num(p.vc_min) + ", " +
-                num(p.vc_max) + "]: Vc - Vc_next keeps the sign of " + num(fa) + " (last Vc " +
-                num(a) + ", " + std::to_string(res.iterations) + " evaluations)";
-    return res;
-  }
+  return br;
+}
 
-  // 2. Brent's method (numerics.h) on [a, b], within the same evaluation budget.
-  const RootResult rr = brent_root(g, a, fa, b, fb, p.vc_tolerance, budget_left);
-  const double root = rr.root;
-  const bool converged = rr.converged;
-  res.iterations = static_cast<int>(res.steps.size());
-  res.converged = converged;
-
-  // 3. The design at the root (re-evaluated so every output belongs to the same Vc).
-  const DesignStep st = design_step(modes, p, root);
-  if (st.too_deep) {
-    res.ok = false;
-    res.error = "section too deep: the design needs I = " + num(st.I_required) +
-                " m^4 but the " + p.section.name() + " family ends at h = " +
-                num(p.section.max_height()) + " m (I = " + num(p.section.max_I()) + " m^4)";
-    return res;
-  }
-  if (!converged) {
-    res.ok = false;
-    res.error = "Vc iteration did not converge in " + std::to_string(p.max_iterations) +
-                " evaluations (last Vc " + num(root) + ")";
-    return res;
-  }
+// Stage 3: the section at the root and its span properties.
+void section_outputs(const DesignProblem& p, const DesignStep& st, DesignResult& res) {
   res.Vc = st.Vc_next;  // = root to the tolerance; consistent with the section's f*
   res.height = st.section.height;
   res.I = st.section.I;
@@ -244,14 +230,15 @@ DesignResult design_guideway(const DesignProblem& p, bool histories) {
   res.at_min_height = st.at_min_height;
   res.limiting_harmonic = st.limiting_harmonic;
   res.limiting_frequency = st.limiting_frequency;
-  const double wv = omega_v(p);
   res.y_star = 2 * p.weight * std::pow(p.span_length, 3) / (std::pow(pi, 4) * res.EI);
-  const double accel_unit = wv * wv * res.y_star;  // m/s^2 per omega_v^2 y*
+}
 
-  // Final accelerations on the designed section, at its own Vc.
+// Stage 4: accelerations on the designed section at its own Vc (and at the camber band's ends).
+void comfort_outputs(const BeamModes& modes, const DesignProblem& p, DesignResult& res) {
+  const double wv = omega_v(p);
+  const double accel_unit = wv * wv * res.y_star;  // m/s^2 per omega_v^2 y*
   const double Omega = res.f1 / p.fv;
-  const std::vector<double> ends = camber_ends(p);
-  const Accelerations acc = accelerations(modes, p, res.Vc, Omega, ends);
+  const Accelerations acc = accelerations(modes, p, res.Vc, Omega, camber_ends(p));
   const Demand dm = demand_of(p, acc);
   res.comfort_ratio = dm.q * accel_unit;
   res.peak_accel = acc.peak * accel_unit;
@@ -271,9 +258,13 @@ DesignResult design_guideway(const DesignProblem& p, bool histories) {
     res.camber_max_ratio =
         demand_of(p, accelerations(modes, p, res.Vc, Omega, {*p.camber_max})).q * accel_unit;
   }
+}
 
-  // Guideway outputs and histories from one solve at the nominal camber, with the mass ratio.
-  PartialProblem pp = partial_problem(p, res.Vc, Omega, p.camber);
+// Stage 5: guideway outputs and histories from one solve at the nominal camber, with the mass
+// ratio.
+void guideway_outputs(const BeamModes& modes, const DesignProblem& p, const DesignStep& st,
+                      bool histories, DesignResult& res) {
+  PartialProblem pp = partial_problem(p, res.Vc, res.f1 / p.fv, p.camber);
   pp.M = p.weight / kStandardGravity / (res.mass_per_length * p.span_length);
   pp.histories = histories;
   res.response = solve_partial(modes, pp);
@@ -285,8 +276,14 @@ DesignResult design_guideway(const DesignProblem& p, bool histories) {
   // sigma = Mtm (2 W l_s / pi^2) c / I   (physics.md section 2, seed eq. A.78).
   res.stress = res.Mtm * (2 * p.weight * p.span_length / (pi * pi)) * st.section.c / res.I;
   res.concrete_per_length = res.area;
+}
 
-  // Lower speeds on the finished guideway (seed Fig. 4.4): f* is fixed, Vc scales with v.
+// Stage 6: lower speeds on the finished guideway (seed Fig. 4.4): f* is fixed, Vc scales with v.
+void check_speed_outputs(const BeamModes& modes, const DesignProblem& p, DesignResult& res) {
+  const double wv = omega_v(p);
+  const double accel_unit = wv * wv * res.y_star;
+  const double Omega = res.f1 / p.fv;
+  const std::vector<double> ends = camber_ends(p);
   for (double v : p.check_speeds) {
     const double Vc = v / (p.span_length * res.f1);
     const Accelerations ca = accelerations(modes, p, Vc, Omega, ends);
@@ -304,6 +301,48 @@ DesignResult design_guideway(const DesignProblem& p, bool histories) {
       }
     }
   }
+}
+
+}  // namespace
+
+DesignResult design_guideway(const DesignProblem& p, bool histories) {
+  p.validate();
+  const BeamModes modes(p.k, p.modes > 0 ? p.modes : p.k);
+  DesignResult res;
+  FixedPointResidual g{modes, p, res.steps};
+  const Bracket br = bracket_fixed_point(g);
+  res.iterations = static_cast<int>(res.steps.size());
+  if (!br.found) {
+    res.ok = false;
+    res.error = "no fixed point of the crossing frequency ratio Vc in [" + num(p.vc_min) + ", " +
+                num(p.vc_max) + "]: Vc - Vc_next keeps the sign of " + num(br.fa) + " (last Vc " +
+                num(br.a) + ", " + std::to_string(res.iterations) + " evaluations)";
+    return res;
+  }
+  // Stage 2: Brent's method (numerics.h) on the bracket, within the same evaluation budget.
+  const RootResult root = brent_root(g, br.a, br.fa, br.b, br.fb, p.vc_tolerance,
+                                     [&g] { return g.budget_left(); });
+  res.iterations = static_cast<int>(res.steps.size());
+  res.converged = root.converged;
+  // The design at the root (re-evaluated so every output belongs to the same Vc).
+  const DesignStep st = design_step(modes, p, root.root);
+  if (st.too_deep) {
+    res.ok = false;
+    res.error = "section too deep: the design needs I = " + num(st.I_required) +
+                " m^4 but the " + p.section.name() + " family ends at h = " +
+                num(p.section.max_height()) + " m (I = " + num(p.section.max_I()) + " m^4)";
+    return res;
+  }
+  if (!root.converged) {
+    res.ok = false;
+    res.error = "Vc iteration did not converge in " + std::to_string(p.max_iterations) +
+                " evaluations (last Vc " + num(root.root) + ")";
+    return res;
+  }
+  section_outputs(p, st, res);
+  comfort_outputs(modes, p, res);
+  guideway_outputs(modes, p, st, histories, res);
+  check_speed_outputs(modes, p, res);
   res.ok = true;
   return res;
 }
