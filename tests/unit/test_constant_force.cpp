@@ -47,13 +47,14 @@ PartialProblem point_force(int k, int modes, double Vc, double xi = 0.0) {
   return p;
 }
 
+// Passage maxima (Ym_passage: while the force is on the span), as the references are.
 // physics.md section 7: Frýba, all modes, undamped: peak 1.757 at Vc ~ 1.24, within 0.5 %.
 TEST(ConstantForce, FrybaUndampedPeak) {
   const PartialResult r = solve_partial(point_force(1, 25, 1.24));
-  EXPECT_NEAR(r.Ym, 1.757, 0.005 * 1.757);
-  EXPECT_NEAR(r.Ym, fryba_peak(1.24, 0.0, 25), 1e-3);
+  EXPECT_NEAR(r.Ym_passage, 1.757, 0.005 * 1.757);
+  EXPECT_NEAR(r.Ym_passage, fryba_peak(1.24, 0.0, 25), 1e-3);
   // pi/2 at Vc = 2, reached as the force leaves the span.
-  EXPECT_NEAR(solve_partial(point_force(1, 25, 2.0)).Ym, kPi / 2, 1e-3);
+  EXPECT_NEAR(solve_partial(point_force(1, 25, 2.0)).Ym_passage, kPi / 2, 1e-3);
 }
 
 // A damped point of the closed form (xi_m = 0.05 and 0.1 at two speeds), to 0.1 %.
@@ -61,7 +62,7 @@ TEST(ConstantForce, FrybaDampedPoints) {
   for (double Vc : {0.8, 1.5}) {
     for (double xi : {0.05, 0.1}) {
       const double ref = fryba_peak(Vc, xi, 25);
-      EXPECT_NEAR(solve_partial(point_force(1, 25, Vc, xi)).Ym, ref, 1e-3 * ref) << Vc << " " << xi;
+      EXPECT_NEAR(solve_partial(point_force(1, 25, Vc, xi)).Ym_passage, ref, 1e-3 * ref) << Vc << " " << xi;
     }
   }
 }
@@ -70,27 +71,27 @@ TEST(ConstantForce, FrybaDampedPoints) {
 // 0.700 and centre span 0.550 in units of W l^3 / 48 EI; within 1 %.
 TEST(ConstantForce, StaticLimits) {
   const PartialResult one = solve_partial(point_force(1, 30, 0.001));
-  EXPECT_NEAR(one.Ym / kStaticManyModes, 1.0, 0.01);
+  EXPECT_NEAR(one.Ym_passage / kStaticManyModes, 1.0, 0.01);
   const PartialResult three = solve_partial(point_force(3, 30, 0.001));
-  EXPECT_NEAR(three.Ym_span[0] / kStaticManyModes, 0.700, 0.007);
-  EXPECT_NEAR(three.Ym_span[2] / kStaticManyModes, 0.700, 0.007);
-  EXPECT_NEAR(three.Ym_span[1] / kStaticManyModes, 0.550, 0.0055);
+  EXPECT_NEAR(three.Ym_span_passage[0] / kStaticManyModes, 0.700, 0.007);
+  EXPECT_NEAR(three.Ym_span_passage[2] / kStaticManyModes, 0.700, 0.007);
+  EXPECT_NEAR(three.Ym_span_passage[1] / kStaticManyModes, 0.550, 0.0055);
   // Static mid-span moment of a single span, W l / 4 = (pi^2 / 8) in units of 2 W l / pi^2; the
   // modal series of the moment converges like 1/m^2, so 30 modes are good to about 1 %.
-  EXPECT_NEAR(one.Mtm, kPi * kPi / 8.0, 0.015 * kPi * kPi / 8.0);
+  EXPECT_NEAR(one.Mtm_passage, kPi * kPi / 8.0, 0.015 * kPi * kPi / 8.0);
 }
 
 // Report Fig. 3.1 (k modes): single span quasi-static ~1.0 and 1.76 at Vc = 1.33; three spans
 // ~0.70 quasi-static. The report's multispan resonance peaks (2.6 for three spans) are quoted in
 // its summary for span damping 0.02 as 3.7 times the quasi-static value.
 TEST(ConstantForce, ReportFigure31Points) {
-  EXPECT_NEAR(solve_partial(point_force(1, 1, 0.05)).Ym, 1.0, 0.03);
-  EXPECT_NEAR(solve_partial(point_force(1, 1, 1.33)).Ym, 1.764, 0.005);
-  const double quasi_static = solve_partial(point_force(3, 3, 0.01)).Ym;
+  EXPECT_NEAR(solve_partial(point_force(1, 1, 0.05)).Ym_passage, 1.0, 0.03);
+  EXPECT_NEAR(solve_partial(point_force(1, 1, 1.33)).Ym_passage, 1.764, 0.005);
+  const double quasi_static = solve_partial(point_force(3, 3, 0.01)).Ym_passage;
   EXPECT_NEAR(quasi_static, 0.70, 0.02);
   double peak = 0, at = 0;
   for (double Vc = 1.5; Vc <= 2.5; Vc += 0.02) {
-    const double y = solve_partial(point_force(3, 3, Vc, 0.02)).Ym;
+    const double y = solve_partial(point_force(3, 3, Vc, 0.02)).Ym_passage;
     if (y > peak) peak = y, at = Vc;
   }
   EXPECT_NEAR(peak / quasi_static, 3.7, 0.1);
@@ -106,9 +107,9 @@ TEST(ConstantForce, PadReductions) {
   struct Case { int k; double Lp, ratio; };
   for (const Case c : {Case{1, 0.5, 0.80}, Case{1, 1.0, 0.60}, Case{3, 0.5, 0.85}, Case{3, 1.0, 0.57}}) {
     PartialProblem p = point_force(c.k, c.k, 0.2);
-    const double base = solve_partial(p).Ym;
+    const double base = solve_partial(p).Ym_passage;
     p.Lp = c.Lp;
-    EXPECT_NEAR(solve_partial(p).Ym / base, c.ratio, 0.04) << "k=" << c.k << " Lp=" << c.Lp;
+    EXPECT_NEAR(solve_partial(p).Ym_passage / base, c.ratio, 0.04) << "k=" << c.k << " Lp=" << c.Lp;
   }
 }
 
@@ -168,6 +169,8 @@ TEST(ConstantForce, StepConvergence) {
     const PartialResult b = solve_partial(p);
     EXPECT_NEAR(a.Ym, b.Ym, 1e-4);
     EXPECT_NEAR(a.Mtm, b.Mtm, 1e-4);
+    EXPECT_NEAR(a.Ym_passage, b.Ym_passage, 1e-4);
+    EXPECT_NEAR(a.Mtm_passage, b.Mtm_passage, 1e-4);
     EXPECT_NEAR(a.Yof_max, b.Yof_max, 1e-4);
     EXPECT_NEAR(a.Yor_max, b.Yor_max, 1e-4);
     EXPECT_NEAR(a.peak_accel_front, b.peak_accel_front, 1e-4);

@@ -69,9 +69,11 @@ TEST_P(LightVehicle, AgreesWithPartiallyCoupledModel) {
   const PartialResult q = solve_partial(partial_of(c));
   ASSERT_TRUE(r.converged);
   EXPECT_LT(r.force_variation, 1e-3);
-  EXPECT_NEAR(r.Ym, q.Ym, 0.005 * q.Ym);
-  EXPECT_NEAR(r.Mtm, q.Mtm, 0.005 * q.Mtm);
-  for (int i = 0; i < k; ++i) EXPECT_NEAR(r.Ym_span[i], q.Ym_span[i], 0.005 * q.Ym) << i;
+  // The coupled maxima are over the passage (no free vibration after it yet).
+  EXPECT_NEAR(r.Ym, q.Ym_passage, 0.005 * q.Ym_passage);
+  EXPECT_NEAR(r.Mtm, q.Mtm_passage, 0.005 * q.Mtm_passage);
+  for (int i = 0; i < k; ++i)
+    EXPECT_NEAR(r.Ym_span[i], q.Ym_span_passage[i], 0.005 * q.Ym_passage) << i;
   EXPECT_NEAR(r.Yof_max, q.Yof_max, 0.005 * std::abs(q.Yof_max));
   EXPECT_NEAR(r.Yor_max, q.Yor_max, 0.005 * std::abs(q.Yor_max));
   expect_series_near(r.af, q.af, 0.005, "af");

@@ -44,6 +44,9 @@ class BeamModes {
   double shape(int m, double X) const;
   double slope(int m, double X) const;
   double curvature(int m, double X) const;  // phi''
+  // Third derivative on span `span` (0-based) at local xi in [0, 1]; the side of a support is
+  // explicit because the shear (and so the support reaction) jumps there.
+  double third_derivative(int m, int span, double xi) const;
   // Antiderivative  integral_0^X phi dX, clamped: 0 for X <= 0, the full integral for X >= k.
   double integral(int m, double X) const;
   // Average of phi over the part of the pad [Xc - Lp/2, Xc + Lp/2] that lies on the unit,

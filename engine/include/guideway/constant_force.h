@@ -6,7 +6,8 @@
 //        a_m'' + 2 xi_m w_m a_m' + w_m^2 a_m = -1/4 [psi_m(X_f) + psi_m(X_r)],   w_m = (lambda_m/pi)^2
 //    in tau = omega* t, front pad mid-point at s = Vc tau / (2 pi) spans. Each step is integrated
 //    exactly for forcing that is linear in s over the step (first-order hold), so accuracy is set
-//    by the sampling of the forcing alone.
+//    by the sampling of the forcing alone. The window ends exactly when the rear pad leaves
+//    (a shorter last step); the free vibration after it is closed form per mode (modal_field.h).
 // 2. Steady deflections under the pad mid-points on the endless chain of identical units (each at
 //    rest when the front pad reaches it), plus camber; Fourier series over one unit (period k).
 // 3. Vehicle response per harmonic from the transfer functions (vehicle.h).
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "guideway/beam_modes.h"
+#include "guideway/modal_field.h"
 #include "guideway/passage.h"
 #include "guideway/vehicle.h"
 
@@ -34,13 +36,26 @@ struct PartialProblem : Passage {
   std::optional<double> Omega;  // f* / f_v
   std::optional<double> M;      // (m_v + m_u) / (rho a l_s): accelerations in g, force variation
   bool histories = false;
+  // The free vibration after the rear pad has left counts until the next vehicle's front pad
+  // reaches the unit: `headway` spans of travel between successive vehicles (front to front; it
+  // must exceed k + La + Lp). Without it, until the vibration has decayed (modal_field.h).
+  std::optional<double> headway;
+  // Envelopes along the unit and support reactions (modal_field.h), at `stations` per span.
+  bool field = false;
+  int stations = 20;
   void validate() const;  // throws std::invalid_argument naming the field
 };
 
 struct PartialResult {
-  // Guideway, one passage of one unit.
+  // Guideway, one passage of one unit and the free vibration after it.
   double Ym = 0, Mtm = 0;            // max |midspan deflection| / |midspan moment| over spans, time
   std::vector<double> Ym_span, Mtm_span;
+  double Ym_passage = 0, Mtm_passage = 0;  // the same while the vehicle is on the unit
+  std::vector<double> Ym_span_passage, Mtm_span_passage;
+  double Ym_free = 0, Mtm_free = 0;        // the same over the free vibration after the exit
+  double free_duration = 0;                // tau (omega* t) of free vibration counted
+  bool has_field = false;
+  FieldResult field;                       // when PartialProblem::field
   // Pad mid-point deflections on the chain, s in [0, k) (front pad position).
   double Yof_max = 0, Yor_max = 0;  // largest downward deflection (positive number)
   double af0 = 0, ar0 = 0;           // mean values
@@ -57,6 +72,8 @@ struct PartialResult {
   std::vector<double> s, Yof, Yor, accel_front, accel_rear;
   // Guideway histories over the passage: s, midspan deflection of every span (span-major).
   std::vector<double> passage_s, midspan_deflection;
+  // Free vibration after the exit: tau since the exit, midspan deflection of every span (span-major).
+  std::vector<double> free_tau, free_midspan_deflection;
 };
 
 PartialResult solve_partial(const BeamModes& modes, const PartialProblem& problem);

@@ -22,8 +22,10 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const std::vector<OutputInfo> kResponseOutputs = {
-    {"Ym", "1", "maximum mid-span deflection over spans and time, in y*", Trailing::None},
-    {"Mtm", "1", "maximum mid-span moment over spans and time, in 2 W l_s / pi^2", Trailing::None},
+    {"Ym", "1", "maximum mid-span deflection over spans and time (passage and free vibration after it), in y*", Trailing::None},
+    {"Mtm", "1", "maximum mid-span moment over spans and time (passage and free vibration after it), in 2 W l_s / pi^2", Trailing::None},
+    {"Ym_passage", "1", "maximum mid-span deflection while the vehicle is on the unit, in y*", Trailing::None},
+    {"Mtm_passage", "1", "maximum mid-span moment while the vehicle is on the unit, in 2 W l_s / pi^2", Trailing::None},
     {"Ym_span", "1", "maximum mid-span deflection of each span, in y*", Trailing::Span},
     {"Mtm_span", "1", "maximum mid-span moment of each span, in 2 W l_s / pi^2", Trailing::Span},
     {"af", "1", "front pad deflection Fourier cosine coefficient, in y*", Trailing::Harmonic},
@@ -132,6 +134,13 @@ template <class Result>
 void put_common(CaseResult& r, const Result& s) {
   put(r, "Ym", s.Ym);
   put(r, "Mtm", s.Mtm);
+  if constexpr (requires { s.Ym_passage; }) {
+    put(r, "Ym_passage", s.Ym_passage);
+    put(r, "Mtm_passage", s.Mtm_passage);
+  } else {  // a solver whose maxima are over the passage only
+    put(r, "Ym_passage", s.Ym);
+    put(r, "Mtm_passage", s.Mtm);
+  }
   r.outputs["Ym_span"] = s.Ym_span;
   r.outputs["Mtm_span"] = s.Mtm_span;
   r.outputs["af"] = s.af;

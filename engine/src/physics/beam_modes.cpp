@@ -222,6 +222,13 @@ double BeamModes::curvature(int m, double X) const {
   return l * l * (-c[0] * b[0] - c[1] * b[1] + c[2] * b[2] + c[3] * b[3]);
 }
 
+double BeamModes::third_derivative(int m, int span, double xi) const {
+  const auto& c = modes_[m].coef[span];
+  const auto b = basis(modes_[m].lambda, xi);
+  const double l = modes_[m].lambda;
+  return l * l * l * (-c[0] * b[1] + c[1] * b[0] + c[2] * b[2] - c[3] * b[3]);
+}
+
 double BeamModes::integral(int m, double X) const {
   const auto& mode = modes_[m];
   if (X <= 0) return 0.0;

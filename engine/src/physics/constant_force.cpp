@@ -5,6 +5,8 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <cmath>
 #include <complex>
+#include <limits>
+#include <optional>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -44,15 +46,19 @@ HoldStep first_order_hold(double w, double zeta, double dt) {
 // ---- Stage 1: the passage. Modal coordinates of one unit while the vehicle crosses it. ----
 
 // Front pad mid-point positions s_n = n h, from the pad's leading edge reaching the unit
-// (s = -Lp/2) until the rear pad has left it (s = k + La + Lp/2). Every s = j h on the steady
-// window is a grid point, so the chain is assembled without interpolation.
+// (s = -Lp/2) until the rear pad has left it (s_exit = k + La + Lp/2), plus one shorter last step
+// to s_exit exactly when it is not a grid point. Every s = j h on the steady window is a grid
+// point, so the chain is assembled without interpolation.
 struct PassageGrid {
   int k = 1, nm = 1;
   double h = 0;          // step in s (spans)
   long n_start = 0;      // first grid index (s = n_start h <= 0)
-  long points = 0;       // grid points n_start .. n_start + points - 1
+  long uniform = 0;      // uniform grid points n_start .. n_start + uniform - 1
+  long points = 0;       // uniform points, + 1 if the exit is not a grid point
+  double s_exit = 0;     // the rear pad's trailing edge leaves the unit
+  double last_fraction = 0;  // length of the extra last step in h (0: none)
   double dtau = 0;       // step in tau = omega* t
-  double s(long n) const { return static_cast<double>(n + n_start) * h; }
+  double s(long n) const { return n < uniform ? static_cast<double>(n + n_start) * h : s_exit; }
 };
 
 PassageGrid passage_grid(const BeamModes& modes, const PartialProblem& p) {
@@ -62,8 +68,12 @@ PassageGrid passage_grid(const BeamModes& modes, const PartialProblem& p) {
   const int N = p.steps_per_span;
   g.h = 1.0 / N;
   g.n_start = -static_cast<long>(std::ceil(0.5 * p.Lp * N - 1e-9));
-  const long n_end = static_cast<long>(std::ceil((p.k + p.La + 0.5 * p.Lp) * N - 1e-9)) + 1;
-  g.points = n_end - g.n_start + 1;
+  g.s_exit = p.k + p.La + 0.5 * p.Lp;
+  const long n_last = static_cast<long>(std::floor(g.s_exit * N + 1e-9));
+  g.uniform = n_last - g.n_start + 1;
+  const double frac = g.s_exit * N - static_cast<double>(n_last);
+  g.last_fraction = frac > 1e-9 ? frac : 0.0;
+  g.points = g.uniform + (g.last_fraction > 0 ? 1 : 0);
   g.dtau = 2.0 * kPi * g.h / p.Vc;
   return g;
 }
@@ -107,10 +117,12 @@ class PadForcing {
   std::vector<ShapeSampler> edges_;
 };
 
-// Modal coordinates a_m at every grid point (point-major: alpha[n * nm + m]).
+// Modal coordinates a_m and modal forces F_m at every grid point (point-major: [n * nm + m]),
+// and the state (a_m, a_m') when the rear pad leaves.
 struct ModalHistory {
   PassageGrid grid;
-  std::vector<double> alpha;
+  std::vector<double> alpha, force;
+  std::vector<double> exit_a, exit_v;
   const double* at(long n) const { return &alpha[static_cast<std::size_t>(n) * grid.nm]; }
 };
 
@@ -118,24 +130,42 @@ ModalHistory integrate_passage(const BeamModes& modes, const PartialProblem& p) 
   ModalHistory hist;
   hist.grid = passage_grid(modes, p);
   const PassageGrid& g = hist.grid;
-  std::vector<HoldStep> hold(g.nm);
-  for (int m = 0; m < g.nm; ++m)
+  std::vector<HoldStep> hold(g.nm), hold_last(g.nm);
+  for (int m = 0; m < g.nm; ++m) {
     hold[m] = first_order_hold(modes.mode(m).frequency_ratio, p.xi_m, g.dtau);
+    if (g.last_fraction > 0)
+      hold_last[m] = first_order_hold(modes.mode(m).frequency_ratio, p.xi_m, g.dtau * g.last_fraction);
+  }
   PadForcing forcing(modes, p, g);
   std::vector<double> force(g.nm), force_next(g.nm);
   forcing.evaluate(force);
   hist.alpha.assign(static_cast<std::size_t>(g.points) * g.nm, 0.0);
+  hist.force.assign(hist.alpha.size(), 0.0);
+  std::copy(force.begin(), force.end(), hist.force.begin());
   std::vector<Eigen::Vector2d> state(g.nm, Eigen::Vector2d::Zero());
   for (long n = 1; n < g.points; ++n) {
-    forcing.next();
-    forcing.evaluate(force_next);
+    const bool last = n >= g.uniform;  // the shorter step to s_exit
+    if (last) {
+      std::fill(force_next.begin(), force_next.end(), 0.0);  // both pads have left: no load
+    } else {
+      forcing.next();
+      forcing.evaluate(force_next);
+    }
     double* a = &hist.alpha[static_cast<std::size_t>(n) * g.nm];
+    double* f = &hist.force[static_cast<std::size_t>(n) * g.nm];
     for (int m = 0; m < g.nm; ++m) {
-      const HoldStep& hs = hold[m];
+      const HoldStep& hs = last ? hold_last[m] : hold[m];
       state[m] = hs.Phi * state[m] + hs.G0 * force[m] + hs.G1 * force_next[m];
       a[m] = state[m](0);
+      f[m] = force_next[m];
     }
     force.swap(force_next);
+  }
+  hist.exit_a.resize(g.nm);
+  hist.exit_v.resize(g.nm);
+  for (int m = 0; m < g.nm; ++m) {
+    hist.exit_a[m] = state[m](0);
+    hist.exit_v[m] = state[m](1);
   }
   return hist;
 }
@@ -175,16 +205,105 @@ MidspanHistory midspan_history(const BeamModes& modes, const ModalHistory& hist)
   return mh;
 }
 
-void midspan_maxima(const MidspanHistory& mh, PartialResult& r) {
-  const int k = static_cast<int>(mh.y.size() / static_cast<std::size_t>(mh.points));
+// Passage maxima (the exit point, off the uniform grid, counted unrefined), then the free
+// vibration after the exit (closed form per mode) counted in Ym, Mtm.
+void midspan_maxima(const BeamModes& modes, const PartialProblem& p, const ModalHistory& hist,
+                    const MidspanHistory& mh, const FreeVibration& fv, double duration,
+                    PartialResult& r) {
+  const int k = hist.grid.k, nm = hist.grid.nm;
+  const long P = mh.points, U = hist.grid.uniform;
   r.Ym_span.resize(k);
   r.Mtm_span.resize(k);
+  Eigen::MatrixXd C(2 * k, nm);
+  std::vector<double> vmax(2 * k), vmin(2 * k);
   for (int i = 0; i < k; ++i) {
-    r.Ym_span[i] = peak_magnitude(&mh.y[static_cast<std::size_t>(i) * mh.points], mh.points);
-    r.Mtm_span[i] = peak_magnitude(&mh.m[static_cast<std::size_t>(i) * mh.points], mh.points);
+    const double* y = &mh.y[static_cast<std::size_t>(i) * P];
+    const double* m = &mh.m[static_cast<std::size_t>(i) * P];
+    double ym = peak_magnitude(y, U), mm = peak_magnitude(m, U);
+    vmax[i] = vmax[k + i] = -std::numeric_limits<double>::infinity();
+    vmin[i] = vmin[k + i] = std::numeric_limits<double>::infinity();
+    signed_peaks(y, P, 1, vmax[i], vmin[i]);
+    signed_peaks(m, P, 1, vmax[k + i], vmin[k + i]);
+    if (P > U) {
+      ym = std::max(ym, std::abs(y[P - 1]));
+      mm = std::max(mm, std::abs(m[P - 1]));
+    }
+    r.Ym_span[i] = ym;
+    r.Mtm_span[i] = mm;
+    r.Ym_passage = std::max(r.Ym_passage, ym);
+    r.Mtm_passage = std::max(r.Mtm_passage, mm);
+    for (int q = 0; q < nm; ++q) {
+      C(i, q) = modes.shape(q, i + 0.5);
+      C(k + i, q) = -modes.curvature(q, i + 0.5) / (kPi * kPi);  // the sign of mh.m
+    }
+  }
+  r.Ym_span_passage = r.Ym_span;
+  r.Mtm_span_passage = r.Mtm_span;
+  {
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> fmax(2 * k, -inf), fmin(2 * k, inf);
+    free_vibration_extremes(fv, C, duration, hist.grid.dtau, fmax, fmin);
+    for (int i = 0; i < k; ++i) {
+      if (duration <= 0) break;
+      r.Ym_free = std::max({r.Ym_free, fmax[i], -fmin[i]});
+      r.Mtm_free = std::max({r.Mtm_free, fmax[k + i], -fmin[k + i]});
+    }
+  }
+  free_vibration_extremes(fv, C, duration, hist.grid.dtau, vmax, vmin);
+  if (p.histories) {  // on the passage step
+    const long n = static_cast<long>(std::floor(duration / hist.grid.dtau)) + 1;
+    r.free_tau.resize(n);
+    r.free_midspan_deflection.assign(static_cast<std::size_t>(n) * k, 0.0);
+    for (long j = 0; j < n; ++j) {
+      r.free_tau[j] = static_cast<double>(j) * hist.grid.dtau;
+      for (int q = 0; q < nm; ++q) {
+        const double a = fv.coordinate(q, r.free_tau[j]);
+        for (int i = 0; i < k; ++i) r.free_midspan_deflection[static_cast<std::size_t>(i) * n + j] += a * C(i, q);
+      }
+    }
+  }
+  for (int i = 0; i < k; ++i) {
+    r.Ym_span[i] = std::max({r.Ym_span[i], vmax[i], -vmin[i]});
+    r.Mtm_span[i] = std::max({r.Mtm_span[i], vmax[k + i], -vmin[k + i]});
     r.Ym = std::max(r.Ym, r.Ym_span[i]);
     r.Mtm = std::max(r.Mtm, r.Mtm_span[i]);
   }
+}
+
+// The free vibration after the exit and how long it counts.
+double free_duration(const BeamModes& modes, const PartialProblem& p, const ModalHistory& hist,
+                     const FreeVibration& fv, double passage_max) {
+  Eigen::MatrixXd D(p.k, hist.grid.nm);
+  for (int i = 0; i < p.k; ++i)
+    for (int q = 0; q < hist.grid.nm; ++q) D(i, q) = modes.shape(q, i + 0.5);
+  std::optional<double> headway_tau;
+  if (p.headway) headway_tau = (*p.headway - (p.k + p.La + p.Lp)) * 2.0 * kPi / p.Vc;
+  return free_vibration_duration(fv, D, passage_max, headway_tau);
+}
+
+// ---- Stage 2b: the field along the unit (envelopes, reactions), passage and free vibration. ----
+
+FieldResult field_stage(const BeamModes& modes, const PartialProblem& p, const ModalHistory& hist,
+                        const FreeVibration& fv, double duration) {
+  const ModalField field(modes, unit_stations(p.k, p.stations));
+  const StaticBeam beam(p.k);
+  const PassageGrid& g = hist.grid;
+  const int J = p.k + 1;
+  std::vector<double> rqs(static_cast<std::size_t>(g.points) * J, 0.0);
+  for (long n = 0; n < g.points; ++n) {
+    double* R = &rqs[static_cast<std::size_t>(n) * J];
+    const double s = g.s(n);
+    beam.add_pad_reactions(s, p.Lp, 0.5, R);         // front pad, W/2
+    beam.add_pad_reactions(s - p.La, p.Lp, 0.5, R);  // rear pad, W/2
+  }
+  FieldEnvelope env(field);
+  env.add_samples(hist.alpha.data(), hist.force.data(), rqs.data(), g.uniform);
+  if (g.points > g.uniform) {
+    const std::size_t o = static_cast<std::size_t>(g.uniform);
+    env.add_samples(hist.alpha.data() + o * g.nm, hist.force.data() + o * g.nm, rqs.data() + o * J, 1);
+  }
+  env.add_free_vibration(fv, duration, g.dtau);
+  return env.result();
 }
 
 // ---- Stage 3: the chain. Steady deflections under the pad mid-points on the endless chain of
@@ -304,6 +423,9 @@ void to_rear_pad_frame(const PartialProblem& p, PartialResult& r) {
 
 void PartialProblem::validate() const {
   Passage::validate();
+  if (headway)
+    check::gt("headway", *headway, k + La + Lp, "spans of travel: the next vehicle arrives after this one has left");
+  if (field) check::ge("stations", stations, 1, "per span");
   if (Omega) check::gt("Omega", *Omega, 0.0);
   if (M) check::ge("M", *M, 0.0);
   vehicle.validate();
@@ -321,8 +443,23 @@ PartialResult solve_partial(const BeamModes& modes, const PartialProblem& p) {
                                 " spans, the problem has k = " + std::to_string(p.k));
   const ModalHistory passage = integrate_passage(modes, p);
   const MidspanHistory midspan = midspan_history(modes, passage);
+  std::vector<double> omega(passage.grid.nm);
+  for (int m = 0; m < passage.grid.nm; ++m) omega[m] = modes.mode(m).frequency_ratio;
+  const FreeVibration fv(omega, p.xi_m, passage.exit_a, passage.exit_v);
   PartialResult r;
-  midspan_maxima(midspan, r);
+  {
+    // The free vibration counts until it has decayed below 1 % of the passage maximum.
+    double passage_max = 0;
+    for (int i = 0; i < p.k; ++i)
+      passage_max = std::max(passage_max, peak_magnitude(&midspan.y[static_cast<std::size_t>(i) * midspan.points],
+                                                         midspan.points));
+    r.free_duration = free_duration(modes, p, passage, fv, passage_max);
+  }
+  midspan_maxima(modes, p, passage, midspan, fv, r.free_duration, r);
+  if (p.field) {
+    r.field = field_stage(modes, p, passage, fv, r.free_duration);
+    r.has_field = true;
+  }
   const PadDeflections pads = chain_deflections(modes, p, passage);
   fourier_stage(pads, p.harmonic_count(), r);
   if (p.Omega) vehicle_stage(p, pads.period(), r);

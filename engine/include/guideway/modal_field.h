@@ -1,0 +1,155 @@
+// The guideway field along a k-span unit from its modal coordinates, for both solvers
+// (constant_force.h, coupled.h): stations, deflection and moment envelopes, support reactions, and
+// the free vibration after the vehicle has left (physics.md sections 2, 4; issue 10).
+//
+// Units and signs (as the solvers): X in spans (0..k); deflection y = sum_m a_m phi_m(X) in
+// y* = 2 W l_s^3 / (pi^4 EI), positive upward (a load deflects the deck to y < 0); bending moment
+// M = EI y'' in 2 W l_s / pi^2 (= sum_m a_m phi_m''(X) / pi^2), positive sagging; support reactions
+// in W, positive upward on the beam (the pier pushes up).
+//
+// Reactions by the mode-acceleration method (the modal series of the shear, a third derivative,
+// converges slowly): R_j(t) = R_j^qs(t) + sum_m r_jm (a_m - F_m / w_m^2), with R^qs the exact static
+// reaction of the continuous beam under the instantaneous loads (StaticBeam, three-moment
+// equation), F_m the modal force and r_jm = (2 / pi^4) [phi_m'''(j+) - phi_m'''(j-)] the reaction of
+// mode m per unit a_m.
+//
+// Free vibration after the vehicle has left: per mode a damped oscillator from the exit state,
+//     a_m(t) = e^{-xi w_m t} (a0 cos w_d t + (v0 + xi w_m a0) / w_d sin w_d t),  w_d = w_m sqrt(1 - xi^2),
+// superposed (FreeVibration). Its maxima count until it has decayed below 1 % of the passage
+// maximum deflection, or until a headway ends it, and at most kFreePeriodsMax periods of the first
+// mode (an undamped unit never decays); a series stops being sampled once the bound
+// sum_m |c_m| A_m e^{-xi w_m t} can no longer exceed what it already reached (exact for maxima).
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+#include <complex>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "guideway/beam_modes.h"
+
+namespace guideway {
+
+// Stations X = i + j / per_span (i = 0..k-1, j = 0..per_span-1) and X = k: every support is one.
+std::vector<double> unit_stations(int k, int per_span);
+
+// Exact static response of a k-span continuous beam (equal spans, uniform EI, rigid pinned
+// supports) to one downward unit point load at X in [0, k] (Clapeyron's three-moment equation).
+class StaticBeam {
+ public:
+  explicit StaticBeam(int k);
+  int spans() const { return k_; }
+  // Support moments M_0..M_k (sagging positive; in P l_s): M_0 = M_k = 0.
+  void support_moments(double X, std::vector<double>& M) const;
+  // Support reactions R_0..R_k (upward; in P); they sum to 1.
+  void reactions(double X, std::vector<double>& R) const;
+  // Bending moment at station Xs (sagging positive; in P l_s).
+  double moment(double Xs, double X) const;
+  // Reactions (added to R[0..k], in W) of a load `share` W spread uniformly over
+  // [Xc - Lp/2, Xc + Lp/2] (the part off the unit carries nothing here, as
+  // BeamModes::pad_average); Lp = 0: a point load. Exact: the influence line of a reaction is a
+  // cubic on each span, integrated in closed form. No allocation (the solvers call it per step).
+  void add_pad_reactions(double Xc, double Lp, double share, double* R) const;
+
+ private:
+  void prepare_polynomials();
+  int k_;
+  Eigen::MatrixXd Tinv_;  // inverse of the (k-1) x (k-1) three-moment matrix (4 on, 1 off)
+  std::vector<std::array<double, 4>> poly_;  // [span * (k+1) + j]: R_j = sum c_q a^q on the span
+  std::vector<double> qstart_;               // [span * (k+1) + j]: integral of R_j from 0 to span
+};
+
+// Modal coefficients of the field quantities at the stations and supports.
+class ModalField {
+ public:
+  ModalField(const BeamModes& modes, std::vector<double> stations);
+  int spans() const { return k_; }
+  int modes() const { return static_cast<int>(omega_.size()); }
+  const std::vector<double>& stations() const { return x_; }
+  const std::vector<int>& support_station() const { return support_station_; }  // -1: none
+  // Station x mode matrices: deflection phi_m(X_s); moment phi_m''(X_s) / pi^2.
+  const Eigen::MatrixXd& deflection() const { return D_; }
+  const Eigen::MatrixXd& moment() const { return M_; }
+  // Support x mode: reaction of mode m per unit a_m, in W.
+  const Eigen::MatrixXd& reaction() const { return R_; }
+  const std::vector<double>& omega() const { return omega_; }  // w_m = omega_m / omega*
+
+ private:
+  int k_;
+  std::vector<double> x_;
+  std::vector<int> support_station_;
+  Eigen::MatrixXd D_, M_, R_;
+  std::vector<double> omega_;
+};
+
+// The free vibration of the modes from an exit state (a0_m, a0_m'), in tau = omega* t.
+class FreeVibration {
+ public:
+  FreeVibration(const std::vector<double>& omega, double xi, const std::vector<double>& a0,
+                const std::vector<double>& v0);
+  int size() const { return static_cast<int>(w_.size()); }
+  double omega(int m) const { return w_[m]; }
+  double xi() const { return xi_; }
+  double amplitude(int m) const { return amp_[m]; }  // A_m: |a_m(t)| <= A_m e^{-xi w_m t}
+  double coordinate(int m, double tau) const;        // a_m(tau)
+  // Bound of |sum_m c_m a_m(tau)|.
+  double bound(const double* c, long stride, double tau) const;
+  // Complex modal phasors: a_m(tau) = Re(c_m e^{s_m tau}), s_m = -xi w_m + j w_d.
+  const std::vector<std::complex<double>>& phasor() const { return c_; }
+  const std::vector<std::complex<double>>& exponent() const { return s_; }
+
+ private:
+  std::vector<double> w_, amp_;
+  double xi_;
+  std::vector<std::complex<double>> c_, s_;
+};
+
+// The end of the free vibration that counts (tau after the exit): when the bound of the deflection
+// at every station is below `fraction` of `passage_max`, or at `headway_tau`, and at most
+// kFreePeriodsMax periods of the slowest mode.
+inline constexpr double kFreePeriodsMax = 50.0;
+double free_vibration_duration(const FreeVibration& fv, const Eigen::MatrixXd& deflection,
+                               double passage_max, std::optional<double> headway_tau,
+                               double fraction = 0.01);
+
+// Signed extremes of series y_s(tau) = sum_m C(s, m) a_m(tau) over (0, duration], sampled every
+// dtau (at most; refined to 32 samples per period of the fastest mode) with parabolic refinement;
+// vmax / vmin (one per row of C) come in with the passage values and go out with the residual's
+// counted. Rows stop being sampled once their bound cannot beat their extremes.
+void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, double duration,
+                             double dtau, std::vector<double>& vmax, std::vector<double>& vmin);
+
+// Largest and smallest of a sampled series, each refined by a parabola through its neighbours.
+void signed_peaks(const double* v, long n, long stride, double& vmax, double& vmin);
+
+// Envelopes along the unit and support reactions over one passage and the free vibration after it.
+struct FieldResult {
+  std::vector<double> x_station;
+  std::vector<double> deflection_max, deflection_min;  // y*, upward positive
+  std::vector<double> moment_max, moment_min;          // 2 W l_s / pi^2, sagging positive
+  double M_sag_max = 0, x_sag_max = 0;                 // largest sagging moment and where
+  double M_hog_max = std::numeric_limits<double>::quiet_NaN();  // largest hogging over the
+  double x_hog_max = std::numeric_limits<double>::quiet_NaN();  // interior supports (k >= 2)
+  std::vector<double> reaction_max;         // per support 0..k, W (largest upward reaction)
+  std::vector<double> reaction_static_max;  // the same load set at rest (quasi-static), W
+  std::vector<double> reaction_factor;      // reaction_max / reaction_static_max
+};
+
+// Accumulates the field over passage samples and the free vibration.
+class FieldEnvelope {
+ public:
+  explicit FieldEnvelope(const ModalField& field);
+  // n samples: alpha (n x nm, point-major), modal forces (same layout; the quasi-static
+  // correction of the reactions), reactions_qs ((k+1) per sample, point-major, W).
+  void add_samples(const double* alpha, const double* force, const double* reactions_qs, long n);
+  void add_free_vibration(const FreeVibration& fv, double duration, double dtau);
+  FieldResult result() const;
+
+ private:
+  const ModalField& field_;
+  std::vector<double> dmax_, dmin_, mmax_, mmin_, rmax_, rmin_, rstatic_;
+};
+
+}  // namespace guideway
