@@ -69,11 +69,16 @@ TEST_P(LightVehicle, AgreesWithPartiallyCoupledModel) {
   const PartialResult q = solve_partial(partial_of(c));
   ASSERT_TRUE(r.converged);
   EXPECT_LT(r.force_variation, 1e-3);
-  // The coupled maxima are over the passage (no free vibration after it yet).
-  EXPECT_NEAR(r.Ym, q.Ym_passage, 0.005 * q.Ym_passage);
-  EXPECT_NEAR(r.Mtm, q.Mtm_passage, 0.005 * q.Mtm_passage);
-  for (int i = 0; i < k; ++i)
-    EXPECT_NEAR(r.Ym_span[i], q.Ym_span_passage[i], 0.005 * q.Ym_passage) << i;
+  // Passage maxima, and the maxima with the free vibration after the rear pad has left (the
+  // coupled exit state from RK4, the partial one from the exact hold; both closed-form after it).
+  EXPECT_NEAR(r.Ym_passage, q.Ym_passage, 0.005 * q.Ym_passage);
+  EXPECT_NEAR(r.Mtm_passage, q.Mtm_passage, 0.005 * q.Mtm_passage);
+  EXPECT_NEAR(r.Ym, q.Ym, 0.005 * q.Ym);
+  EXPECT_NEAR(r.Mtm, q.Mtm, 0.005 * q.Mtm);
+  for (int i = 0; i < k; ++i) {
+    EXPECT_NEAR(r.Ym_span_passage[i], q.Ym_span_passage[i], 0.005 * q.Ym_passage) << i;
+    EXPECT_NEAR(r.Ym_span[i], q.Ym_span[i], 0.005 * q.Ym) << i;
+  }
   EXPECT_NEAR(r.Yof_max, q.Yof_max, 0.005 * std::abs(q.Yof_max));
   EXPECT_NEAR(r.Yor_max, q.Yor_max, 0.005 * std::abs(q.Yor_max));
   expect_series_near(r.af, q.af, 0.005, "af");
@@ -282,6 +287,41 @@ TEST(Coupled, ValidationNamesTheField) {
   }
   c = table_2_2(2, 1.0);
   EXPECT_THROW(solve_coupled(BeamModes(1, 1), c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace guideway
+
+namespace guideway {
+namespace {
+
+// Whole-guideway outputs of the coupled solver (modal_field.h, issue 10 items 2-4): for a light
+// vehicle the coupled field (RK4 over the units under the vehicle, the reference unit's life
+// assembled from the ring) must equal the partial solver's (exact hold over one passage) within
+// 0.5 %: envelopes at every station, sagging/hogging maxima and where, reactions per support.
+TEST(Coupled, FieldAgreesWithPartialForALightVehicle) {
+  for (int k : {1, 3}) {
+    CoupledProblem c = table_2_2(k, 1.2);
+    c.M = 1e-5;
+    c.xi_m = 0.02;
+    c.field = true;
+    PartialProblem p = partial_of(c);
+    p.field = true;
+    const CoupledResult r = solve_coupled(c);
+    const PartialResult q = solve_partial(p);
+    ASSERT_TRUE(r.has_field);
+    ASSERT_TRUE(q.has_field);
+    const FieldResult &a = r.field, &b = q.field;
+    ASSERT_EQ(a.x_station.size(), b.x_station.size());
+    expect_series_near(a.deflection_max, b.deflection_max, 0.005, "deflection_max");
+    expect_series_near(a.deflection_min, b.deflection_min, 0.005, "deflection_min");
+    expect_series_near(a.moment_max, b.moment_max, 0.005, "moment_max");
+    expect_series_near(a.moment_min, b.moment_min, 0.005, "moment_min");
+    expect_series_near(a.reaction_max, b.reaction_max, 0.005, "reaction_max");
+    EXPECT_NEAR(a.M_sag_max, b.M_sag_max, 0.005 * b.M_sag_max) << k;
+    EXPECT_DOUBLE_EQ(a.x_sag_max, b.x_sag_max) << k;
+    if (k > 1) EXPECT_NEAR(a.M_hog_max, b.M_hog_max, 0.005 * std::abs(b.M_hog_max));
+  }
 }
 
 }  // namespace

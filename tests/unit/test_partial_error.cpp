@@ -44,7 +44,7 @@ double relative_series(const std::vector<double>& a, const std::vector<double>& 
 
 // The true distance of the partial result from the coupled one, on every comfort output.
 double true_error(const PartialResult& p, const CoupledResult& c) {
-  return std::max({relative(p.Ym, c.Ym), relative_series(p.rms_front, c.rms_front),
+  return std::max({relative(p.Ym_passage, c.Ym_passage), relative_series(p.rms_front, c.rms_front),
                    relative_series(p.rms_rear, c.rms_rear),
                    relative(p.peak_accel_front, c.peak_accel_front),
                    relative(p.peak_accel_rear, c.peak_accel_rear)});

@@ -30,7 +30,9 @@
 #include <vector>
 
 #include "guideway/beam_modes.h"
+#include "guideway/modal_field.h"
 #include "guideway/passage.h"
+#include "guideway/pier.h"
 #include "guideway/vehicle.h"
 
 namespace guideway {
@@ -48,6 +50,18 @@ struct CoupledProblem : Passage {
   // If false (default) solve_coupled throws CoupledNotConverged when the steady state is not
   // reached; if true it returns the last crossing with converged = false and a message.
   bool allow_unconverged = false;
+  // Pier model (pier.h, docs/piers.md): when given, every support's reaction history over the
+  // steady passage drives its pier; the pier motions and their first-order effect on the vehicle
+  // (the pier motion added to the profile it rides on) are reported. The piers do not act back
+  // on the guideway's dynamics.
+  std::optional<PierGroups> piers;
+  // The free vibration after the rear pad has left counts until the next vehicle's front pad
+  // reaches the unit: `headway` spans of travel (front to front, > k + La + Lp); without it,
+  // until it has decayed below 1 % of the passage maximum (modal_field.h).
+  std::optional<double> headway;
+  // Envelopes along the unit and support reactions (modal_field.h), at `stations` per span.
+  bool field = false;
+  int stations = 20;
   void validate() const;  // throws std::invalid_argument naming the field
 };
 
@@ -60,8 +74,16 @@ class CoupledNotConverged : public std::runtime_error {
 struct CoupledResult {
   // Guideway, over the units under the vehicle during the steady crossing (together they cover
   // one unit's whole time under the vehicle).
+  // Ym, Mtm and the span maxima include the free vibration of the unit after the rear pad has
+  // left; *_passage are the maxima while the vehicle is on it (the report's figures).
   double Ym = 0, Mtm = 0;
   std::vector<double> Ym_span, Mtm_span;
+  double Ym_passage = 0, Mtm_passage = 0;
+  std::vector<double> Ym_span_passage, Mtm_span_passage;
+  double Ym_free = 0, Mtm_free = 0;  // the same over the free vibration
+  double free_duration = 0;          // tau (omega* t) of free vibration counted
+  bool has_field = false;
+  FieldResult field;                 // when CoupledProblem::field
   // Guideway (with camber) under the pad mid-points, steady crossing, s in [0, k).
   double Yof_max = 0, Yor_max = 0;  // largest downward deflection (positive number)
   double af0 = 0, ar0 = 0;
@@ -82,6 +104,14 @@ struct CoupledResult {
   int steps_per_span = 0;    // grid actually used
   // Histories of the steady crossing (when asked), at s = 0 .. k - ds.
   std::vector<double> s, Yof, Yor, accel_front, accel_rear, force_front, force_rear;
+  // With piers (support j = 0..k of a unit; support k is support 0 of the next unit, the same
+  // pier): reactions in W (support_reactions.h), pier motions in y*.
+  std::vector<double> reaction_max;       // largest downward reaction on the pier, W
+  std::vector<double> pier_motion_max;    // largest |pier motion|, y*
+  std::vector<double> pier_motion_ratio;  // over the largest mid-span deflection of the spans beside it
+  // Largest change of the body rms per harmonic (front and rear, each harmonic against the
+  // largest one) when the pier motion is added to the guideway profile under the pads.
+  double pier_rms_change = 0;
 };
 
 CoupledResult solve_coupled(const BeamModes& modes, const CoupledProblem& problem);

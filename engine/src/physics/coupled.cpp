@@ -13,6 +13,8 @@
 
 #include "guideway/integrator.h"
 #include "guideway/numerics.h"
+#include "guideway/modal_field.h"
+#include "guideway/vehicle.h"
 #include "guideway/validate.h"
 
 namespace guideway {
@@ -161,6 +163,11 @@ class CoupledSystem final : public SecondOrderSystem {
   // Quantities at the start of the last step (first stage), for the outputs.
   double ground(int pad) const { return obs_ground_[pad]; }
   double force(int pad) const { return obs_force_[pad]; }
+  // Pad mid-point position (chain, spans) and pad averages psi_m on a slot's unit at the start of
+  // the prepared step.
+  double pad_position(int pad) const { return mid_[pad].position(half0_); }
+  const double* psi(int pad, int slot) const { return &geo_[0].psi[(pad * slots_ + slot) * nm_]; }
+  double frequency(int m) const { return w_[m]; }
 
   void evaluate(double t, const double* q, const double* v, const double* z, double* a,
                 double* zdot) override {
@@ -382,9 +389,12 @@ class CoupledRun {
     approach();
     reach_steady_state(r);
     collect_guideway(r);
+    collect_free_vibration(r);
+    if (p_.field) collect_field(r);
     collect_vehicle(r);
     collect_forces(r);
     if (p_.histories) collect_histories(r);
+    if (p_.piers) collect_piers(r);
     return r;
   }
 
@@ -402,6 +412,52 @@ class CoupledRun {
     for (auto* v : {&yof_, &yor_, &acf_, &acr_, &pf_, &pr_}) v->assign(grid_.N, 0.0);
     ym_span_.assign(k_, 0.0);
     mm_span_.assign(k_, 0.0);
+    // The reference unit's life: from the front pad's arrival (n = life_lo_) until the rear
+    // pad has left (n_exit_ ds >= k + La + Lp/2), front position n ds relative to its start.
+    life_lo_ = -grid_.i0 - 1;
+    n_exit_ = static_cast<long>(std::ceil((k_ + p_.La + 0.5 * p_.Lp) / grid_.ds - 1e-9));
+    life_len_ = n_exit_ - life_lo_;
+    exit_a_.assign(nm_, 0.0);
+    exit_v_.assign(nm_, 0.0);
+    field_.emplace(modes, unit_stations(k_, p_.stations));
+    keep_life_ = p_.field || p_.piers.has_value();
+    if (keep_life_) {
+      beam_.emplace(k_);
+      life_alpha_.assign(static_cast<std::size_t>(life_len_) * nm_, 0.0);
+      life_force_.assign(life_alpha_.size(), 0.0);
+      life_rqs_.assign(static_cast<std::size_t>(life_len_) * (k_ + 1), 0.0);
+    }
+  }
+
+  // The life of every unit under the vehicle during step i, filed by the front position
+  // relative to that unit's start: modal state, modal force -1/2 sum_p (P_p/W) psi_m and
+  // quasi-static reactions at the start of the step (when kept), and the exit state at its end.
+  void record_life(long i) {
+    const long front = i - grid_.i0;
+    for (int s = 0; s < sys_.slots(); ++s) {
+      if (!sys_.slot_active(s)) continue;
+      const long u = sys_.slot_unit(s);
+      const long n = front - u * grid_.N;
+      const int off = sys_.slot_offset(s);
+      if (n + 1 == n_exit_)
+        for (int m = 0; m < nm_; ++m) {
+          exit_a_[m] = y_[off + m];
+          exit_v_[m] = y_[n_ + off + m];
+        }
+      if (!keep_life_ || n < life_lo_ || n >= n_exit_) continue;
+      const std::size_t at = static_cast<std::size_t>(n - life_lo_);
+      double* F = &life_force_[at * nm_];
+      double* R = &life_rqs_[at * (k_ + 1)];
+      std::fill(F, F + nm_, 0.0);
+      std::fill(R, R + k_ + 1, 0.0);
+      for (int pad = 0; pad < 2; ++pad) {
+        const double P = sys_.force(pad);
+        beam_->add_pad_reactions(sys_.pad_position(pad) - static_cast<double>(u * k_), p_.Lp, P, R);
+        const double* psi = sys_.psi(pad, s);
+        for (int m = 0; m < nm_; ++m) F[m] -= 0.5 * P * psi[m];
+      }
+      for (int m = 0; m < nm_; ++m) life_alpha_[at * nm_ + m] = y_start_[off + m];
+    }
   }
 
   // The vehicle rolls on the rigid level approach up to s = 0.
@@ -457,8 +513,10 @@ class CoupledRun {
   void step(long i, bool record) {
     sys_.prepare_step(i, grid_.h, y_);
     if (record) record_state();
+    if (record && keep_life_) y_start_ = y_;
     rk_.step(sys_, static_cast<double>(i) * grid_.h, grid_.h, y_);
     if (record) record_step(i);
+    if (record) record_life(i);
     for (double val : y_)
       if (!std::isfinite(val))
         throw CoupledNotConverged("coupled integration diverged at s = " +
@@ -605,6 +663,48 @@ class CoupledRun {
     r.br = sr.b;
   }
 
+  // The free vibration of the reference unit after the rear pad has left (closed form per mode,
+  // modal_field.h) counts in Ym, Mtm and the span maxima until it has decayed below 1 % of the
+  // passage maximum, or the next vehicle arrives (headway); the passage values stay as *_passage.
+  void collect_free_vibration(CoupledResult& r) {
+    r.Ym_passage = r.Ym;
+    r.Mtm_passage = r.Mtm;
+    r.Ym_span_passage = r.Ym_span;
+    r.Mtm_span_passage = r.Mtm_span;
+    free_.emplace(field_->omega(), p_.xi_m, exit_a_, exit_v_);
+    Eigen::MatrixXd D(k_, nm_), C(2 * k_, nm_);
+    for (int i = 0; i < k_; ++i)
+      for (int m = 0; m < nm_; ++m) {
+        D(i, m) = C(i, m) = phi_mid_[i * nm_ + m];
+        C(k_ + i, m) = curv_mid_[i * nm_ + m] / (kPi * kPi);
+      }
+    std::optional<double> headway_tau;
+    if (p_.headway) headway_tau = (*p_.headway - (k_ + p_.La + p_.Lp)) * 2.0 * kPi / p_.Vc;
+    free_duration_ = free_vibration_duration(*free_, D, r.Ym_passage, headway_tau);
+    r.free_duration = free_duration_;
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> vmax(2 * k_, -inf), vmin(2 * k_, inf);
+    if (free_duration_ > 0) free_vibration_extremes(*free_, C, free_duration_, grid_.h, vmax, vmin);
+    for (int i = 0; i < k_ && free_duration_ > 0; ++i) {
+      r.Ym_free = std::max({r.Ym_free, vmax[i], -vmin[i]});
+      r.Mtm_free = std::max({r.Mtm_free, vmax[k_ + i], -vmin[k_ + i]});
+      r.Ym_span[i] = std::max({r.Ym_span[i], vmax[i], -vmin[i]});
+      r.Mtm_span[i] = std::max({r.Mtm_span[i], vmax[k_ + i], -vmin[k_ + i]});
+    }
+    r.Ym = *std::max_element(r.Ym_span.begin(), r.Ym_span.end());
+    r.Mtm = *std::max_element(r.Mtm_span.begin(), r.Mtm_span.end());
+  }
+
+  // Envelopes at the stations and support reactions over the reference unit's life and its free
+  // vibration (modal_field.h; the same accumulator as the partial solver).
+  void collect_field(CoupledResult& r) const {
+    FieldEnvelope env(*field_);
+    env.add_samples(life_alpha_.data(), life_force_.data(), life_rqs_.data(), life_len_);
+    if (free_duration_ > 0) env.add_free_vibration(*free_, free_duration_, grid_.h);
+    r.field = env.result();
+    r.has_field = true;
+  }
+
   // Body accelerations: Y'' per tau^2 -> omega_v^2 y* (x Omega^2) and g (x 2M).
   void collect_vehicle(CoupledResult& r) const {
     const double Om = *p_.Omega;
@@ -639,6 +739,130 @@ class CoupledRun {
     r.force_variation = fv / 0.5;
   }
 
+  // Reaction of support j of the reference unit, in W, at n = life_lo_ .. n_end - 1 (front
+  // position relative to the unit's start): mode acceleration over its life (modal_field.h:
+  // R = R_qs + sum_m r_jm (a_m - F_m / w_m^2)), then its free vibration (R = sum_m r_jm a_m).
+  std::vector<double> support_reaction(int j, long n_end) const {
+    const Eigen::MatrixXd& r = field_->reaction();
+    const std::vector<double>& w = field_->omega();
+    std::vector<double> R(static_cast<std::size_t>(n_end - life_lo_), 0.0);
+    for (long n = 0; n < life_len_; ++n) {
+      double v = life_rqs_[static_cast<std::size_t>(n) * (k_ + 1) + j];
+      for (int m = 0; m < nm_; ++m)
+        v += r(j, m) * (life_alpha_[static_cast<std::size_t>(n) * nm_ + m] -
+                        life_force_[static_cast<std::size_t>(n) * nm_ + m] / (w[m] * w[m]));
+      R[n] = v;
+    }
+    for (long n = life_len_; n < n_end - life_lo_; ++n) {
+      const double tau = static_cast<double>(n - life_len_) * grid_.h;
+      double v = 0;
+      for (int m = 0; m < nm_; ++m) v += r(j, m) * free_->coordinate(m, tau);
+      R[n] = v;
+    }
+    return R;
+  }
+
+  // Reaction history of pier j, downward on the pier, over n = life_lo_ - N .. n_end - 1: the
+  // joint pier (j = 0) also carries support k of the previous unit (whose n is ours + N).
+  std::vector<double> pier_history(int j, long n_end) const {
+    const long N = grid_.N;
+    const std::vector<double> Rj = support_reaction(j, n_end);
+    std::vector<double> h(Rj.size() + static_cast<std::size_t>(N), 0.0);
+    for (std::size_t n = 0; n < Rj.size(); ++n) h[n + N] += Rj[n];
+    if (j == 0) {
+      const std::vector<double> Rk = support_reaction(k_, n_end);
+      for (std::size_t n = 0; n < Rk.size(); ++n) h[n] += Rk[n];
+    }
+    return h;
+  }
+
+  // Pier motions from the reaction histories (passage and free vibration), and their first-order
+  // effect on the vehicle.
+  void collect_piers(CoupledResult& r) const {
+    const long n_end = n_exit_ + static_cast<long>(std::ceil(free_duration_ / grid_.h)) + 1;
+    std::vector<std::vector<double>> U(k_);
+    r.reaction_max.assign(k_ + 1, 0.0);
+    r.pier_motion_max.assign(k_ + 1, 0.0);
+    r.pier_motion_ratio.assign(k_ + 1, 0.0);
+    for (int j = 0; j < k_; ++j) {
+      const std::vector<double> h = pier_history(j, n_end);
+      U[j] = pier_response(*p_.piers, h, grid_.h);
+      for (std::size_t n = 0; n < h.size(); ++n) {
+        r.reaction_max[j] = std::max(r.reaction_max[j], h[n]);
+        r.pier_motion_max[j] = std::max(r.pier_motion_max[j], std::abs(U[j][n]));
+      }
+    }
+    r.reaction_max[k_] = r.reaction_max[0];
+    r.pier_motion_max[k_] = r.pier_motion_max[0];
+    for (int j = 0; j <= k_; ++j) {
+      // Spans beside support j (j = 0, k: the end spans of two neighbouring units).
+      const double beside = (j == 0 || j == k_) ? std::max(r.Ym_span[0], r.Ym_span[k_ - 1])
+                                                : std::max(r.Ym_span[j - 1], r.Ym_span[j]);
+      r.pier_motion_ratio[j] = beside > 0 ? r.pier_motion_max[j] / beside : 0.0;
+    }
+    r.pier_rms_change = pier_rms_change(r, U);
+  }
+
+  // Profile change under pad p at front position s = j ds: the natural cubic spline through the
+  // support motions of the pad's unit (the quasi-static shape of a continuous beam with pinned
+  // ends under support settlements); Fourier series; body rms change from the transfer functions.
+  double pier_rms_change(const CoupledResult& r, const std::vector<std::vector<double>>& U) const {
+    const long N = grid_.N;
+    std::vector<double> dy[2] = {std::vector<double>(N), std::vector<double>(N)};
+    std::vector<double> u(k_ + 1);
+    for (long j = 0; j < N; ++j)
+      for (int pad = 0; pad < 2; ++pad) {
+        const double X = static_cast<double>(j) * grid_.ds - (pad == 0 ? 0.0 : p_.La);
+        const long unit = static_cast<long>(std::floor(X / k_ + 1e-12));
+        const long n = j - unit * N - life_lo_ + N;  // index into the pier histories
+        auto at = [&](const std::vector<double>& h, long i) {
+          return (i >= 0 && i < static_cast<long>(h.size())) ? h[i] : 0.0;
+        };
+        for (int q = 0; q < k_; ++q) u[q] = at(U[q], n);
+        u[k_] = at(U[0], n - N);  // support k is the next unit's joint pier, N steps later
+        dy[pad][j] = natural_spline(u, X - static_cast<double>(unit * k_));
+      }
+    const Series sf = fourier(dy[0], H_, cs_, sn_), sr = fourier(dy[1], H_, cs_, sn_);
+    double change = 0, scale = 0;
+    for (int i = 0; i < H_; ++i) {
+      const double w = (i + 1) * p_.Vc * *p_.Omega / k_;
+      const Transfer th = transfer(p_.vehicle, Mode2D::Heave, w);
+      const Transfer tp = transfer(p_.vehicle, Mode2D::Pitch, w);
+      const std::complex<double> yf(r.af[i], -r.bf[i]), yr(r.ar[i], -r.br[i]);
+      const std::complex<double> df(sf.a[i], -sf.b[i]), dr(sr.a[i], -sr.b[i]);
+      for (int sign : {1, -1}) {
+        auto body = [&](std::complex<double> f, std::complex<double> b) {
+          return th.body * 0.5 * (f + b) + static_cast<double>(sign) * tp.body * 0.5 * (f - b);
+        };
+        const double base = std::abs(body(yf, yr));
+        change = std::max(change, std::abs(std::abs(body(yf + df, yr + dr)) - base));
+        scale = std::max(scale, base);
+      }
+    }
+    return scale > 0 ? change / scale : 0.0;
+  }
+
+  // Natural cubic spline through (q, u_q), q = 0..k (zero curvature at both ends), at x in [0, k].
+  double natural_spline(const std::vector<double>& u, double x) const {
+    std::vector<double> z(k_ + 1, 0.0);
+    if (k_ > 1) {
+      const int n = k_ - 1;
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+      Eigen::VectorXd b(n);
+      for (int q = 1; q <= n; ++q) {
+        A(q - 1, q - 1) = 4.0;
+        if (q > 1) A(q - 1, q - 2) = 1.0;
+        if (q < n) A(q - 1, q) = 1.0;
+        b[q - 1] = 6.0 * (u[q - 1] - 2.0 * u[q] + u[q + 1]);
+      }
+      const Eigen::VectorXd zi = A.partialPivLu().solve(b);
+      for (int q = 1; q <= n; ++q) z[q] = zi[q - 1];
+    }
+    const int q = std::clamp(static_cast<int>(std::floor(x)), 0, k_ - 1);
+    const double t = x - q, s1 = 1.0 - t;
+    return s1 * u[q] + t * u[q + 1] + ((s1 * s1 * s1 - s1) * z[q] + (t * t * t - t) * z[q + 1]) / 6.0;
+  }
+
   void collect_histories(CoupledResult& r) const {
     const long N = grid_.N;
     const double to_v = *p_.Omega * *p_.Omega;
@@ -669,6 +893,15 @@ class CoupledRun {
   std::vector<double> start_prev_, start_now_;  // vehicle state at the start of two crossings
   double scale_ = 0;  // largest |vehicle state component| over the current crossing
   std::vector<double> cs_, sn_;  // cos, sin of 2 pi j / N
+  // The reference unit's life (record_life), n = life_lo_ .. n_exit_ - 1, point-major.
+  long life_lo_ = 0, n_exit_ = 0, life_len_ = 0;
+  bool keep_life_ = false;
+  std::optional<ModalField> field_;
+  std::optional<StaticBeam> beam_;
+  std::vector<double> life_alpha_, life_force_, life_rqs_, y_start_;
+  std::vector<double> exit_a_, exit_v_;        // modal state when the rear pad has left
+  std::optional<FreeVibration> free_;         // the free vibration after it
+  double free_duration_ = 0;                  // tau of it that counts
 };
 
 }  // namespace

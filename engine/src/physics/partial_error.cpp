@@ -3,12 +3,12 @@
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/FFT>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <stdexcept>
 
+#include "guideway/hold_step.h"
 #include "guideway/numerics.h"
 #include "guideway/vehicle.h"
 
@@ -16,29 +16,6 @@ namespace guideway {
 namespace {
 
 using Complex = std::complex<double>;
-
-// Exact one-step map of  a'' + 2 z w a' + w^2 a = F(tau)  for F linear over the step (first-order
-// hold), x1 = Phi x0 + G0 F0 + G1 F1 with x = (a, a'): the step of the partially coupled solver
-// (constant_force.cpp), so that the correction and the partial result share their discretisation.
-struct HoldStep {
-  Eigen::Matrix2d Phi;
-  Eigen::Vector2d G0, G1;
-};
-
-HoldStep first_order_hold(double w, double zeta, double dt) {
-  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();  // augmented state (a, a', F, F'), F' constant
-  A(0, 1) = 1.0;
-  A(1, 0) = -w * w;
-  A(1, 1) = -2.0 * zeta * w;
-  A(1, 2) = 1.0;
-  A(2, 3) = 1.0;
-  const Eigen::Matrix4d E = (A * dt).exp();
-  HoldStep h;
-  h.Phi = E.block<2, 2>(0, 0);
-  h.G1 = E.block<2, 1>(0, 3) / dt;
-  h.G0 = E.block<2, 1>(0, 2) - h.G1;
-  return h;
-}
 
 // Pad deflections over one period (front position s = j h, j = 0 .. P-1) and the mid-span
 // deflection of every span over the passage of one unit (span-major).
@@ -316,7 +293,7 @@ PartialErrorEstimate estimate_partial_error(const BeamModes& modes, const Partia
   const Deflections y2 = loop.correct(y1);
   const ComfortOutputs o = loop.outputs(y1);
   PartialErrorEstimate e;
-  e.Ym = relative(o.Ym, partial.Ym);
+  e.Ym = relative(o.Ym, partial.Ym_passage);  // passage maxima on both sides
   e.rms_front = relative_series(o.rms_front, partial.rms_front);
   e.rms_rear = relative_series(o.rms_rear, partial.rms_rear);
   e.peak_front = relative(o.peak_front, partial.peak_accel_front);
