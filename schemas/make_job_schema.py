@@ -75,6 +75,12 @@ PARAMS = [
     ("frame", "Text", R, "frame of the Fourier series: common (Appendix F) or rear; default common", None, True, None, True, ["common", "rear"]),
     ("force_threshold", "Dimensionless", B, "force variation above which the partially coupled model is flagged; default 0.15", 0, False, INF, True, None),
     ("auto_tolerance", "Dimensionless", R, "solver auto: largest estimated relative error of the partially coupled comfort outputs kept without the coupled run; default 0.02", 0, False, INF, True, None),
+    ("pier_height", "Length", R, "pier column height; turns the pier model on (solver coupled)", 0, False, INF, True, None),
+    ("pier_area", "Area", R, "pier column cross-section area; default 1.824 m^2 (5 ft diameter)", 0, False, INF, True, None),
+    ("pier_E", "Pressure", R, "pier concrete elastic modulus; default 27.79 GPa (ACI 318, f'c = 5000 psi)", 0, False, INF, True, None),
+    ("pier_density", "Density", R, "pier material density; default 150 lb/ft^3", 0, True, INF, True, None),
+    ("pier_damping", "Dimensionless", R, "pier damping ratio; default 0.015 (EN 1991-2 Table 6.6)", 0, True, INF, True, None),
+    ("pier_cap_weight", "Force", R, "weight carried at the pier top besides the span; default 0", 0, True, INF, True, None),
     ("max_crossings", "Integer", B, "span crossings allowed to reach the periodic steady state; default 60", 2, True, 10000, True, None),
     ("steady_tol", "Dimensionless", B, "relative tolerance of the steady state; default 1e-4", 0, False, INF, True, None),
 ]

@@ -3,6 +3,7 @@
 // solver, and turns every failure into a recorded result.
 #include "guideway/study.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -45,6 +46,14 @@ const std::vector<OutputInfo> kResponseOutputs = {
     {"Yor_max", "1", "largest downward rear pad deflection, in y*", Trailing::None},
     {"crossings", "1", "unit crossings simulated to reach the steady state (coupled solver)",
      Trailing::None, true},
+    {"pier_motion_max", "1",
+     "largest |pier motion| over the supports (pier model), in y*", Trailing::None, true},
+    {"pier_motion_ratio", "1",
+     "largest pier motion over the largest mid-span deflection of the spans beside it, over the "
+     "supports (pier model)", Trailing::None, true},
+    {"pier_rms_change", "1",
+     "largest change of the body rms per harmonic (against the largest harmonic) when the pier "
+     "motion is added to the guideway profile (pier model)", Trailing::None, true},
     {"partial_error_estimate", "1",
      "estimated relative distance of the partially coupled result from the coupled one on the "
      "comfort outputs (solver auto; partial_error.h)",
@@ -186,6 +195,34 @@ void put_partial_histories(CaseResult& r, const PartialResult& s, int k) {
                             s.midspan_deflection.begin() + static_cast<long>((i + 1) * n));
 }
 
+// The pier model (pier.h) when pier_height is given: in the report's groups of this span.
+std::optional<PierGroups> pier_model(const ParamSet& p) {
+  const std::optional<double> height = find_number(p, "pier_height");
+  if (!height) {
+    for (const char* key : {"pier_area", "pier_E", "pier_density", "pier_damping", "pier_cap_weight"})
+      if (find_number(p, key))
+        throw ParamError(key, std::string(key) + " needs pier_height (which turns the pier model on)");
+    return std::nullopt;
+  }
+  const SpanProperties span = span_properties(p);
+  const std::optional<double> length = find_number(p, "span_length");
+  if (!span.known || !length)
+    throw ParamError("pier_height", "the pier model needs the span: give span_length and either "
+                                    "EI + mass_per_length or height (with section, E, density)");
+  PierParams pier;
+  pier.height = *height;
+  if (auto v = find_number(p, "pier_area")) pier.area = *v;
+  if (auto v = find_number(p, "pier_E")) pier.E = *v;
+  if (auto v = find_number(p, "pier_density")) pier.density = *v;
+  if (auto v = find_number(p, "pier_damping")) pier.damping = *v;
+  if (auto v = find_number(p, "pier_cap_weight")) pier.cap_mass = *v / kStandardGravity;
+  try {
+    return pier_groups(pier, span.EI, span.rho_a, *length);
+  } catch (const std::invalid_argument& e) {
+    throw ParamError("pier_height", e.what());
+  }
+}
+
 CoupledProblem coupled_problem(const PartialProblem& q, const ParamSet& p) {
   if (!q.Omega)
     throw ParamError("Omega", "the fully coupled solver needs the vehicle frequency scale: give "
@@ -209,6 +246,7 @@ CoupledProblem coupled_problem(const PartialProblem& q, const ParamSet& p) {
   c.steady_tol = get_number(p, "steady_tol");
   c.max_crossings = get_int(p, "max_crossings");
   c.histories = q.histories;
+  c.piers = pier_model(p);
   return c;
 }
 
@@ -223,6 +261,11 @@ void put_coupled(CaseResult& r, const CoupledResult& s) {
   put(r, "peak_accel_rear_g", s.peak_accel_rear_g);
   put(r, "force_variation", s.force_variation);
   put(r, "crossings", s.crossings);
+  const bool piers = !s.pier_motion_max.empty();
+  auto largest = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  put(r, "pier_motion_max", piers ? largest(s.pier_motion_max) : kNaN);
+  put(r, "pier_motion_ratio", piers ? largest(s.pier_motion_ratio) : kNaN);
+  put(r, "pier_rms_change", piers ? s.pier_rms_change : kNaN);
 }
 
 void put_coupled_histories(CaseResult& r, const CoupledResult& s) {
@@ -287,6 +330,9 @@ CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
     put(r, "partial_error_estimate", kNaN);
     return r;
   }
+  if (find_number(p, "pier_height"))
+    throw ParamError("pier_height", "the pier model runs with solver coupled, got solver " +
+                                        spec.solver);
   if (spec.solver == "auto") return run_auto(q, p);
   return run_partial(q);
 }

@@ -124,6 +124,18 @@ std::vector<ParamInfo> build_catalogue() {
             "outputs (Ym, rms per harmonic, peak accelerations) kept without the coupled run "
             "(default 0.02)",
             0, false),
+      // Pier model (pier.h, docs/piers.md; solver coupled): on when pier_height is given.
+      entry("pier_height", Q::Length, R, "pier column height; turns the pier model on (solver coupled)",
+            0, false),
+      entry("pier_area", Q::Area, R, "pier column cross-section area (default 1.824 m^2, 5 ft diameter)",
+            0, false),
+      entry("pier_E", Q::Pressure, R, "pier concrete elastic modulus (default 27.79 GPa, ACI 318 for "
+            "f'c = 5000 psi)", 0, false),
+      entry("pier_density", Q::Density, R, "pier material density (default 150 lb/ft^3)", 0, true),
+      entry("pier_damping", Q::Dimensionless, R, "pier damping ratio (default 0.015, EN 1991-2 "
+            "Table 6.6 reinforced concrete)", 0, true),
+      entry("pier_cap_weight", Q::Force, R, "weight carried at the pier top besides the span "
+            "(cap, bearings; default 0)", 0, true),
       entry("max_crossings", Q::Integer, B,
             "span crossings allowed to reach the periodic steady state (default 60)", 2, true,
             10000),
