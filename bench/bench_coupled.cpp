@@ -4,7 +4,9 @@
 // the timed loop, as a sweep does.
 #include <benchmark/benchmark.h>
 
+#include "guideway/constant_force.h"
 #include "guideway/coupled.h"
+#include "guideway/partial_error.h"
 
 namespace {
 
@@ -48,5 +50,42 @@ BENCHMARK(BM_Coupled)
     ->Args({3, 3, 50, 256})
     ->Args({3, 3, 200, 256})
     ->Unit(benchmark::kMillisecond);
+
+// Cost of the whole-guideway options on the reference case (k = 3, 3 modes, Vc 1.0, 256 steps):
+// Arg 0 plain, 1 with the field (envelopes at 20 stations a span, reactions), 2 with the pier
+// model (reaction histories, pier motions, the vehicle's rms change), 3 with both.
+void BM_CoupledOptions(benchmark::State& state) {
+  auto p = problem(3, 3, 1.0);
+  const int which = static_cast<int>(state.range(0));
+  p.field = (which & 1) != 0;
+  if (which & 2) p.piers = guideway::PierGroups{400.0, 0.05, 0.015};
+  const guideway::BeamModes modes(p.k, p.modes);
+  for (auto _ : state) {
+    auto r = guideway::solve_coupled(modes, p);
+    benchmark::DoNotOptimize(r.Ym);
+  }
+}
+
+BENCHMARK(BM_CoupledOptions)->ArgName("options")->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// Cost of solver auto's estimate (partial_error.h) against the partial solve it follows.
+void BM_PartialErrorEstimate(benchmark::State& state) {
+  guideway::PartialProblem p;
+  p.k = 3;
+  p.Vc = 1.0;
+  p.La = 0.5;
+  p.Lp = 0.3;
+  p.Omega = 2.2;
+  p.M = 0.15;
+  p.histories = true;
+  const guideway::BeamModes modes(p.k, 3);
+  const auto partial = guideway::solve_partial(modes, p);
+  for (auto _ : state) {
+    auto e = guideway::estimate_partial_error(modes, p, partial);
+    benchmark::DoNotOptimize(e.estimate);
+  }
+}
+
+BENCHMARK(BM_PartialErrorEstimate)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

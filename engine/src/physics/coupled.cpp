@@ -742,7 +742,7 @@ class CoupledRun {
   // Reaction of support j of the reference unit, in W, at n = life_lo_ .. n_end - 1 (front
   // position relative to the unit's start): mode acceleration over its life (modal_field.h:
   // R = R_qs + sum_m r_jm (a_m - F_m / w_m^2)), then its free vibration (R = sum_m r_jm a_m).
-  std::vector<double> support_reaction(int j, long n_end) const {
+  std::vector<double> support_reaction(int j, long n_end, const std::vector<double>& free) const {
     const Eigen::MatrixXd& r = field_->reaction();
     const std::vector<double>& w = field_->omega();
     std::vector<double> R(static_cast<std::size_t>(n_end - life_lo_), 0.0);
@@ -754,9 +754,9 @@ class CoupledRun {
       R[n] = v;
     }
     for (long n = life_len_; n < n_end - life_lo_; ++n) {
-      const double tau = static_cast<double>(n - life_len_) * grid_.h;
+      const double* a = &free[static_cast<std::size_t>(n - life_len_) * nm_];
       double v = 0;
-      for (int m = 0; m < nm_; ++m) v += r(j, m) * free_->coordinate(m, tau);
+      for (int m = 0; m < nm_; ++m) v += r(j, m) * a[m];
       R[n] = v;
     }
     return R;
@@ -764,13 +764,13 @@ class CoupledRun {
 
   // Reaction history of pier j, downward on the pier, over n = life_lo_ - N .. n_end - 1: the
   // joint pier (j = 0) also carries support k of the previous unit (whose n is ours + N).
-  std::vector<double> pier_history(int j, long n_end) const {
+  std::vector<double> pier_history(int j, long n_end, const std::vector<double>& free) const {
     const long N = grid_.N;
-    const std::vector<double> Rj = support_reaction(j, n_end);
+    const std::vector<double> Rj = support_reaction(j, n_end, free);
     std::vector<double> h(Rj.size() + static_cast<std::size_t>(N), 0.0);
     for (std::size_t n = 0; n < Rj.size(); ++n) h[n + N] += Rj[n];
     if (j == 0) {
-      const std::vector<double> Rk = support_reaction(k_, n_end);
+      const std::vector<double> Rk = support_reaction(k_, n_end, free);
       for (std::size_t n = 0; n < Rk.size(); ++n) h[n] += Rk[n];
     }
     return h;
@@ -780,12 +780,18 @@ class CoupledRun {
   // effect on the vehicle.
   void collect_piers(CoupledResult& r) const {
     const long n_end = n_exit_ + static_cast<long>(std::ceil(free_duration_ / grid_.h)) + 1;
+    // Modal coordinates of the free vibration on the grid, once for every support.
+    const long nf = n_end - n_exit_;
+    std::vector<double> free(static_cast<std::size_t>(std::max(0L, nf)) * nm_);
+    for (long n = 0; n < nf; ++n)
+      for (int m = 0; m < nm_; ++m)
+        free[static_cast<std::size_t>(n) * nm_ + m] = free_->coordinate(m, static_cast<double>(n) * grid_.h);
     std::vector<std::vector<double>> U(k_);
     r.reaction_max.assign(k_ + 1, 0.0);
     r.pier_motion_max.assign(k_ + 1, 0.0);
     r.pier_motion_ratio.assign(k_ + 1, 0.0);
     for (int j = 0; j < k_; ++j) {
-      const std::vector<double> h = pier_history(j, n_end);
+      const std::vector<double> h = pier_history(j, n_end, free);
       U[j] = pier_response(*p_.piers, h, grid_.h);
       for (std::size_t n = 0; n < h.size(); ++n) {
         r.reaction_max[j] = std::max(r.reaction_max[j], h[n]);
@@ -810,6 +816,16 @@ class CoupledRun {
     const long N = grid_.N;
     std::vector<double> dy[2] = {std::vector<double>(N), std::vector<double>(N)};
     std::vector<double> u(k_ + 1);
+    Eigen::MatrixXd inv;  // of the spline's (k-1) x (k-1) tridiagonal system
+    if (k_ > 1) {
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k_ - 1, k_ - 1);
+      for (int q = 0; q < k_ - 1; ++q) {
+        A(q, q) = 4.0;
+        if (q > 0) A(q, q - 1) = 1.0;
+        if (q + 1 < k_ - 1) A(q, q + 1) = 1.0;
+      }
+      inv = A.inverse();
+    }
     for (long j = 0; j < N; ++j)
       for (int pad = 0; pad < 2; ++pad) {
         const double X = static_cast<double>(j) * grid_.ds - (pad == 0 ? 0.0 : p_.La);
@@ -820,7 +836,7 @@ class CoupledRun {
         };
         for (int q = 0; q < k_; ++q) u[q] = at(U[q], n);
         u[k_] = at(U[0], n - N);  // support k is the next unit's joint pier, N steps later
-        dy[pad][j] = natural_spline(u, X - static_cast<double>(unit * k_));
+        dy[pad][j] = natural_spline(u, inv, X - static_cast<double>(unit * k_));
       }
     const Series sf = fourier(dy[0], H_, cs_, sn_), sr = fourier(dy[1], H_, cs_, sn_);
     double change = 0, scale = 0;
@@ -842,25 +858,18 @@ class CoupledRun {
     return scale > 0 ? change / scale : 0.0;
   }
 
-  // Natural cubic spline through (q, u_q), q = 0..k (zero curvature at both ends), at x in [0, k].
-  double natural_spline(const std::vector<double>& u, double x) const {
-    std::vector<double> z(k_ + 1, 0.0);
-    if (k_ > 1) {
-      const int n = k_ - 1;
-      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
-      Eigen::VectorXd b(n);
-      for (int q = 1; q <= n; ++q) {
-        A(q - 1, q - 1) = 4.0;
-        if (q > 1) A(q - 1, q - 2) = 1.0;
-        if (q < n) A(q - 1, q) = 1.0;
-        b[q - 1] = 6.0 * (u[q - 1] - 2.0 * u[q] + u[q + 1]);
-      }
-      const Eigen::VectorXd zi = A.partialPivLu().solve(b);
-      for (int q = 1; q <= n; ++q) z[q] = zi[q - 1];
-    }
+  // Natural cubic spline through (q, u_q), q = 0..k (zero curvature at both ends), at x in [0, k]:
+  // its second derivatives solve z_{q-1} + 4 z_q + z_{q+1} = 6 (u_{q-1} - 2 u_q + u_{q+1}).
+  double natural_spline(const std::vector<double>& u, const Eigen::MatrixXd& inv, double x) const {
     const int q = std::clamp(static_cast<int>(std::floor(x)), 0, k_ - 1);
+    auto z = [&](int at) {
+      if (at <= 0 || at >= k_) return 0.0;
+      double v = 0;
+      for (int c = 1; c < k_; ++c) v += inv(at - 1, c - 1) * 6.0 * (u[c - 1] - 2.0 * u[c] + u[c + 1]);
+      return v;
+    };
     const double t = x - q, s1 = 1.0 - t;
-    return s1 * u[q] + t * u[q + 1] + ((s1 * s1 * s1 - s1) * z[q] + (t * t * t - t) * z[q + 1]) / 6.0;
+    return s1 * u[q] + t * u[q + 1] + ((s1 * s1 * s1 - s1) * z(q) + (t * t * t - t) * z(q + 1)) / 6.0;
   }
 
   void collect_histories(CoupledResult& r) const {
