@@ -9,6 +9,7 @@
 #include "guideway/errors.h"
 #include "guideway/params.h"
 #include "guideway/study.h"
+#include "guideway/units.h"
 #include "json_out.h"
 
 namespace guideway::cli {
@@ -18,9 +19,10 @@ struct CaseOptions {
   std::vector<std::string> assignments;
   bool json = false;
   bool histories = false;
+  std::string units;  // "", "si" (bare numbers are SI) or "us" (outputs in US units)
 };
 
-CaseSpec parse_assignments(const std::vector<std::string>& assignments) {
+CaseSpec parse_assignments(const std::vector<std::string>& assignments, BareNumbers bare) {
   CaseSpec spec;
   std::set<std::string> seen;
   for (const std::string& a : assignments) {
@@ -38,7 +40,7 @@ CaseSpec parse_assignments(const std::vector<std::string>& assignments) {
         throw ParamError("solver", "solver must be partial, coupled or auto, got '" + value + "'");
       spec.solver = value;
     } else {
-      spec.params[key] = parse_parameter_value(key, value);
+      spec.params[key] = parse_parameter_value(key, value, bare);
     }
   }
   return spec;
@@ -103,7 +105,7 @@ void print_json(const CaseSpec& spec, const ParamSet& completed, const CaseResul
   out << "}\n";
 }
 
-void print_text(const CaseSpec& spec, const CaseResult& r) {
+void print_text(const CaseSpec& spec, const CaseResult& r, const std::string& system) {
   std::ostream& out = std::cout;
   out << "study " << spec.study << ", solver " << (r.solver_used.empty() ? spec.solver : r.solver_used)
       << ": " << (r.status == CaseStatus::Done ? "done" : "failed") << "\n";
@@ -112,8 +114,13 @@ void print_text(const CaseSpec& spec, const CaseResult& r) {
     const auto it = r.outputs.find(info.name);
     if (it == r.outputs.end()) continue;
     out << "  " << std::left << std::setw(20) << info.name;
-    for (double v : it->second) out << " " << std::setw(11) << std::setprecision(6) << v;
-    out << "  [" << info.units << "] " << info.long_name << "\n";
+    std::string unit = info.units;
+    for (double v : it->second) {
+      const DisplayValue d = to_display(v, info.units, system);
+      unit = d.unit;
+      out << " " << std::setw(11) << std::setprecision(6) << d.value;
+    }
+    out << "  [" << unit << "] " << info.long_name << "\n";
   }
 }
 
@@ -125,7 +132,8 @@ CLI::App* add_case_command(CLI::App& app, Action& action) {
       "case",
       "Run one case given as KEY=VALUE pairs and print its outputs.\n"
       "Keys are the job-file parameters (see docs/job-files.md); `study=` (response | design) and\n"
-      "`solver=` (partial | coupled | auto) are keys too. Dimensional values take units.\n\n"
+      "`solver=` (partial | coupled | auto) are keys too. Dimensional values take units\n"
+      "(span_length=100ft, speed=\"150 mph\"); a bare number there is an error unless --units si.\n\n"
       "Examples:\n"
       "  guideway case k=3 Vc=0.66 La=0.5 Lp=0.3 Omega=1.667 --json\n"
       "  guideway case k=3 span_length=\"100 ft\" speed=\"150 mph\" EI=\"9.5e12 lb*in^2\" \\\n"
@@ -137,14 +145,20 @@ CLI::App* add_case_command(CLI::App& app, Action& action) {
   sub->add_flag("--json", opts->json,
                 "print one JSON object {params, solver, status, error, outputs} on stdout");
   sub->add_flag("--histories", opts->histories, "also compute and print time histories (with --json)");
+  sub->add_option("--units", opts->units,
+                  "si: bare numbers for dimensional keys are read as SI, outputs shown in SI; us: "
+                  "outputs shown in US customary units (ft, lb, psi, lb*in^2, in^4 ...). --json "
+                  "is always SI, as in the cube")
+      ->check(CLI::IsMember({"si", "us"}));
   action = [opts] {
-    CaseSpec spec = parse_assignments(opts->assignments);
+    CaseSpec spec = parse_assignments(
+        opts->assignments, opts->units == "si" ? BareNumbers::SI : BareNumbers::Reject);
     spec.histories = opts->histories;
     // Bad keys and values are usage errors (exit 2), before anything runs.
     const ParamSet completed = complete_parameters(spec.study, spec.solver, spec.params);
     const CaseResult r = run_case(spec);
     if (opts->json) print_json(spec, completed, r);
-    else print_text(spec, r);
+    else print_text(spec, r, opts->units);
     return r.status == CaseStatus::Done ? kExitOk : kExitCasesFailed;
   };
   return sub;

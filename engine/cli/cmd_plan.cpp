@@ -2,6 +2,7 @@
 // the dimensions (sizes, values in SI), the case count, how many cases are already done, and
 // each case's id and swept parameters (text: a table; --json: everything, with the completed
 // parameters of every case).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "guideway/errors.h"
 #include "guideway/job.h"
 #include "guideway/params.h"
+#include "guideway/units.h"
 
 namespace guideway::cli {
 
@@ -34,10 +36,20 @@ std::string units_of(const std::string& key) {
   return u == "1" ? std::string() : std::string(u);
 }
 
-std::string short_text(const ParamValue& v) {
+// The display system of the text output: --units, else the job's `units:`, else SI.
+std::string g_system = "si";
+
+std::string display_units_of(const std::string& key) {
+  const std::string u = units_of(key);
+  return u.empty() ? u : to_display(1.0, u, g_system).unit;
+}
+
+std::string short_text(const ParamValue& v, const std::string& key = {}) {
   if (const auto* d = std::get_if<double>(&v)) {
+    const std::string u = key.empty() ? std::string() : units_of(key);
+    const double shown = u.empty() ? *d : to_display(*d, u, g_system).value;
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", *d == 0.0 ? 0.0 : *d);
+    std::snprintf(buf, sizeof buf, "%.6g", shown == 0.0 ? 0.0 : shown);
     return buf;
   }
   return std::get<std::string>(v);
@@ -126,21 +138,22 @@ void print_text(const Job& job, std::size_t done, bool all, std::ostream& out) {
   if (!job.fixed.empty()) {
     out << "fixed:\n";
     for (const auto& [k, v] : job.fixed) {
-      const std::string u = units_of(k);
-      out << "  " << k << " = " << short_text(v) << (u.empty() ? "" : " " + u) << "\n";
+      const std::string u = display_units_of(k);
+      out << "  " << k << " = " << short_text(v, k) << (u.empty() ? "" : " " + u) << "\n";
     }
   }
   out << "dimensions (" << job.dims.size() << "):\n";
   for (const SweepDim& dim : job.dims) {
     out << "  " << dim.name << " [" << dim.size() << "]";
     for (std::size_t m = 0; m < dim.members.size(); ++m) {
-      const std::string u = units_of(dim.members[m]);
-      out << (dim.members.size() > 1 || m > 0 ? "\n    " + dim.members[m] : std::string()) << ": ";
+      const std::string& key = dim.members[m];
+      const std::string u = display_units_of(key);
+      out << (dim.members.size() > 1 || m > 0 ? "\n    " + key : std::string()) << ": ";
       const auto& vals = dim.values[m];
       const std::size_t shown = std::min<std::size_t>(vals.size(), 12);
-      for (std::size_t i = 0; i < shown; ++i) out << (i ? ", " : "") << short_text(vals[i]);
+      for (std::size_t i = 0; i < shown; ++i) out << (i ? ", " : "") << short_text(vals[i], key);
       if (shown < vals.size())
-        out << ", ... " << short_text(vals.back()) << " (" << vals.size() << " values)";
+        out << ", ... " << short_text(vals.back(), key) << " (" << vals.size() << " values)";
       if (!u.empty()) out << "  [" << u << "]";
     }
     out << "\n";
@@ -149,7 +162,14 @@ void print_text(const Job& job, std::size_t done, bool all, std::ostream& out) {
   if (job.outputs.empty()) out << "all of the " << job.study << " study";
   for (std::size_t i = 0; i < job.outputs.size(); ++i) out << (i ? ", " : "") << job.outputs[i];
   if (job.histories) out << (job.outputs.empty() ? "" : ", ") << "histories";
-  out << "\ncases: " << n << "\ndone: " << done << " of " << n << "\n\n";
+  const JobEstimate e = estimate_job(job);
+  out << "\ncases: " << n << "\ndone: " << done << " of " << n << "\n";
+  out << "estimate: about " << format_bytes(e.bytes) << " (" << format_bytes(e.bytes_per_case)
+      << " a case" << (job.histories ? ", histories included" : "") << "), about "
+      << (e.seconds < 120 ? std::to_string(static_cast<long long>(std::ceil(e.seconds))) + " s"
+          : e.seconds < 7200 ? std::to_string(static_cast<long long>(std::ceil(e.seconds / 60))) + " min"
+                             : std::to_string(static_cast<long long>(std::ceil(e.seconds / 3600))) + " h")
+      << " on one core\n\n";
 
   // Table: index, id, one column per swept key.
   std::vector<std::string> columns;
@@ -158,7 +178,7 @@ void print_text(const Job& job, std::size_t done, bool all, std::ostream& out) {
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> header{"case", "id"};
   for (const auto& c : columns) {
-    const std::string u = units_of(c);
+    const std::string u = display_units_of(c);
     header.push_back(u.empty() ? c : c + " [" + u + "]");
   }
   rows.push_back(header);
@@ -166,7 +186,7 @@ void print_text(const Job& job, std::size_t done, bool all, std::ostream& out) {
   for (std::size_t i = 0; i < shown; ++i) {
     const CaseSpec spec = job.case_spec(i);
     std::vector<std::string> row{std::to_string(i), case_id_of(spec)};
-    for (const auto& c : columns) row.push_back(short_text(spec.params.at(c)));
+    for (const auto& c : columns) row.push_back(short_text(spec.params.at(c), c));
     rows.push_back(std::move(row));
   }
   std::vector<std::size_t> width(header.size(), 0);
@@ -191,7 +211,8 @@ CLI::App* add_plan_command(CLI::App& app, Action& action) {
       "plan", "Dry run: dimensions, case count, each case's id and parameters, how many are done");
   sub->footer(
       "Reads and checks JOB.yaml exactly as `guideway run` would (see `guideway validate`), then\n"
-      "prints the fixed parameters, every sweep dimension with its size and values (SI units),\n"
+      "prints the fixed parameters, every sweep dimension with its size and values (in SI, or in\n"
+      "US units with --units us or the job's units: us), an estimate of memory and time,\n"
       "the number of cases, how many are already done, and a table of cases: the flat index (C\n"
       "order, first dimension slowest, as in the cube), the case id (first 16 hex digits of the\n"
       "SHA-256 of the completed canonical parameters: the same physical case has the same id\n"
@@ -199,25 +220,26 @@ CLI::App* add_plan_command(CLI::App& app, Action& action) {
       "--all. --json prints one JSON object with everything, including the completed parameters\n"
       "(defaults filled in) of every case.\n\n"
       "Example:\n"
-      "  $ guideway plan sweeps/fig3-1.yaml\n"
-      "  job fig3-1: response study, partial solver  (sweeps/fig3-1.yaml, sha256 3f2a...)\n"
-      "  dimensions (2):\n"
-      "    k [2]: 1, 3\n"
-      "    Vc [50]: 0.05, 0.1, ... 2.5 (50 values)\n"
-      "  cases: 100\n"
+      "  $ guideway plan sweeps/fig-3-1.yaml\n"
+      "  job fig-3-1: response study, partial solver  (sweeps/fig-3-1.yaml, sha256 ...)\n"
       "  ...\n"
-      "  $ guideway plan sweeps/fig3-1.yaml --json | python3 -m json.tool");
+      "  cases: 476\n"
+      "  ...\n"
+      "  $ guideway plan sweeps/fig-3-1.yaml --json | python3 -m json.tool");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   auto all = std::make_shared<bool>(false);
+  auto opts = std::make_shared<JobOptions>();
   sub->add_option("JOB", *path, "job file (YAML)")->required();
+  add_job_options(sub, *opts, true);
   sub->add_flag("--json", *json, "print everything as one JSON object");
   auto output = std::make_shared<std::string>();
   sub->add_flag("--all", *all, "list every case in the text table (default: the first 50)");
   sub->add_option("-o,--output", *output,
                   "output cube whose finished cases to count (default results/<name>.h5)");
-  action = [path, json, all, output] {
-    const Job job = load_job(*path);
+  action = [path, json, all, output, opts] {
+    const Job job = load_job(*path, opts->limits(), opts->bare());
+    g_system = !opts->units.empty() ? opts->units : !job.units.empty() ? job.units : "si";
     const std::size_t done =
         count_done(job, output->empty() ? default_output(job) : std::filesystem::path(*output));
     if (*json)

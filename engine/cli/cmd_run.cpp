@@ -46,6 +46,7 @@ struct RunArgs {
   bool retry_failed = false;
   bool fresh = false;
   bool quiet = false;
+  JobOptions job_options;
 };
 
 }  // namespace
@@ -66,8 +67,9 @@ CLI::App* add_run_command(CLI::App& app, Action& action) {
   sub->add_flag("--retry-failed", args->retry_failed, "run failed cases again");
   sub->add_flag("--fresh", args->fresh, "discard the journal and any old output first");
   sub->add_flag("-q,--quiet", args->quiet, "no progress line, only the final summary");
+  add_job_options(sub, args->job_options, false);
   action = [args] {
-    const Job job = load_job(args->job);
+    const Job job = load_job(args->job, args->job_options.limits(), args->job_options.bare());
     SweepOptions options;
     if (!args->shard.empty()) options.shard = parse_shard(args->shard);
     options.output = args->output.empty() ? default_output(job, options.shard)

@@ -16,16 +16,20 @@ CLI::App* add_validate_command(CLI::App& app, Action& action) {
       "Reads JOB.yaml, checks every key, value, unit and rule (docs/job-files.md), expands the\n"
       "sweep and completes every case, without running any. Every problem is reported, one line\n"
       "each, as FILE:LINE:COLUMN: KEY: what was expected.\n\n"
+      "A bare number for a dimensional key is an error unless the job says units: si (or --units si).\n"
+      "Jobs beyond --max-cases (default 10^7) or --max-memory (default 16 GB, estimated) are refused.\n\n"
       "Exit codes: 0 valid, 2 problems found, 3 the file cannot be read.\n\n"
       "Example:\n"
-      "  $ guideway validate sweeps/fig3-1.yaml\n"
-      "  sweeps/fig3-1.yaml: ok (100 cases in 2 dimensions)\n"
+      "  $ guideway validate sweeps/fig-3-1.yaml\n"
+      "  sweeps/fig-3-1.yaml: ok (476 cases in 3 dimensions)\n"
       "  $ guideway validate bad.yaml\n"
       "  bad.yaml:6:5: fixed.spn_length: unknown parameter \"spn_length\"; did you mean \"span_length\"?");
   auto path = std::make_shared<std::string>();
+  auto opts = std::make_shared<JobOptions>();
   sub->add_option("JOB", *path, "job file (YAML)")->required();
-  action = [path] {
-    const Job job = load_job(*path);
+  add_job_options(sub, *opts, false);
+  action = [path, opts] {
+    const Job job = load_job(*path, opts->limits(), opts->bare());
     const std::size_t n = job.case_count();
     const std::size_t d = job.dims.size();
     std::cout << *path << ": ok (" << n << (n == 1 ? " case" : " cases") << " in " << d

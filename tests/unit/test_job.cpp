@@ -156,7 +156,8 @@ TEST(Job, CaseIdIgnoresSpellingOrderAndDefaults) {
   height: 6 ft
 )",
                           "a");
-  const Job b = parse_job(kHead + R"(fixed:
+  const Job b = parse_job(kHead + R"(units: si
+fixed:
   height: 1.8288
   span_length: 30.48
   speed: 67.056
@@ -192,11 +193,11 @@ TEST(Job, DiagnosticsNameLineColumnAndKey) {
             "\"3 Hz\" (\"Hz\" measures a frequency)");
   EXPECT_EQ(only_diagnostic(kHead + "fixed:\n  Vc: 1\nsweep:\n  - grid:\n      La: []\n"),
             "job.yaml:7:11: sweep[0].grid.La: empty list: a swept key needs at least one value");
-  EXPECT_EQ(only_diagnostic(kHead + "fixed:\n  Vc: 1\n  span_length: 30\nsweep:\n  - grid:\n"
+  EXPECT_EQ(only_diagnostic(kHead + "fixed:\n  Vc: 1\n  span_length: 30 m\nsweep:\n  - grid:\n"
                                     "      pad_length: [1 m, -2 m]\n"),
             "job.yaml:8:25: sweep[0].grid.pad_length: pad_length must be >= 0 m, got -2 m");
-  EXPECT_EQ(only_diagnostic(kHead + "fixed:\n  span_length: 30\nsweep:\n  - zip:\n"
-                                    "      Vc: [1, 2]\n      pad_length: [1, 2, 3]\n"),
+  EXPECT_EQ(only_diagnostic(kHead + "fixed:\n  span_length: 30 m\nsweep:\n  - zip:\n"
+                                    "      Vc: [1, 2]\n      pad_length: [1 m, 2 m, 3 m]\n"),
             "job.yaml:8:7: sweep[0].zip.pad_length: zip lists must have equal lengths: Vc has 2 "
             "values, pad_length has 3");
   EXPECT_EQ(only_diagnostic(kHead + "fixed:\n  Vc: 1\nsweep:\n  - grid:\n      Vc: [1, 2]\n"),
@@ -228,7 +229,7 @@ TEST(Job, DiagnosticsNameLineColumnAndKey) {
             "\"Mtm\"?");
   EXPECT_EQ(only_diagnostic(kHead + "fixd: {Vc: 1}\n"),
             "job.yaml:3:1: fixd: unknown key \"fixd\"; a job file has guideway, name, study, solver, "
-            "fixed, sweep, outputs and description (did you mean \"fixed\"?)");
+            "units, fixed, sweep, outputs and description (did you mean \"fixed\"?)");
 }
 
 TEST(Job, ProblemsOfSomeCasesAreCountedOnce) {
@@ -253,7 +254,7 @@ TEST(Job, EveryProblemIsReportedTogether) {
   const auto d = diagnostics_of(kHead + "fixed:\n  Vc: 0\n  k: 0\n  wobble: 1\n");
   ASSERT_EQ(d.size(), 3u);
   EXPECT_EQ(d[0], "job.yaml:4:7: fixed.Vc: Vc must be > 0, got 0");
-  EXPECT_EQ(d[1], "job.yaml:5:6: fixed.k: k must be in [1, 20], got 0");
+  EXPECT_EQ(d[1], "job.yaml:5:6: fixed.k: k must be >= 1, got 0");
   EXPECT_EQ(d[2], "job.yaml:6:3: fixed.wobble: unknown parameter \"wobble\"");
 }
 

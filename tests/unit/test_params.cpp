@@ -155,19 +155,19 @@ TEST(Params, DesignRules) {
 
 TEST(Params, RangesAndTypes) {
   EXPECT_EQ(first_problem("response", set({{"Vc", 0.0}})), "Vc: Vc must be > 0, got 0");
-  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"k", 0.0}})), "k: k must be in [1, 20], got 0");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"k", 0.0}})), "k: k must be >= 1, got 0");
   EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"k", 2.5}})),
             "k: k: expected a whole number, got 2.5");
   EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"xi_m", 1.0}})),
-            "xi_m: xi_m must be in [0, 1), got 1");
+            "xi_m: xi_m must be < 1, got 1");
   EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"xi_v", -0.1}})),
             "xi_v: xi_v must be >= 0, got -0.1");
   EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"pad_length", -1.0}, {"span_length", 30.0}})),
             "pad_length: pad_length must be >= 0 m, got -1 m");
   EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"harmonics", 501.0}})),
-            "harmonics: harmonics must be in [1, 500], got 501");
+            "harmonics: harmonics must be <= 500, got 501");
   EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"steps_per_span", 8.0}})),
-            "steps_per_span: steps_per_span must be in [16, 65536], got 8");
+            "steps_per_span: steps_per_span must be >= 16, got 8");
   EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"frame", std::string("front")}})),
             "frame: frame: expected common or rear, got \"front\"");
   EXPECT_EQ(first_problem("response", set({{"Vc", std::string("fast")}})),
@@ -202,22 +202,22 @@ TEST(Params, ParseValuesLikeAJobFile) {
   // check_speeds: speeds in m/s, canonical JSON; 90 mph = 40.2336 m/s, 100 mph = 44.704 m/s.
   EXPECT_EQ(std::get<std::string>(parse_parameter_value("check_speeds", "[90 mph, 100 mph]")),
             "[40.2336,44.704]");
-  EXPECT_EQ(std::get<std::string>(parse_parameter_value("check_speeds", "{from: 10, to: 30, step: 10}")),
+  EXPECT_EQ(std::get<std::string>(parse_parameter_value("check_speeds", "{from: 10 m/s, to: 30 m/s, step: 10 m/s}")),
             "[10,20,30]");
-  EXPECT_EQ(std::get<std::string>(parse_parameter_value("check_speeds", "{linspace: [10, 20, 3]}")),
+  EXPECT_EQ(std::get<std::string>(parse_parameter_value("check_speeds", "{linspace: [10 m/s, 20 m/s, 3]}")),
             "[10,15,20]");
   EXPECT_EQ(std::get<std::string>(parse_parameter_value("comfort", "dot-tlv-1975")), "dot-tlv-1975");
   // 0.04 g = 0.392266 m/s^2.
   EXPECT_EQ(std::get<std::string>(
-                parse_parameter_value("comfort", "{table: [[2 Hz, 0.04 g], [12 Hz, 0.392266]]}")),
+                parse_parameter_value("comfort", "{table: [[2 Hz, 0.04 g], [12 Hz, 0.392266 m/s^2]]}")),
             "{\"table\":[[2,0.392266],[12,0.392266]]}");
   EXPECT_EQ(std::get<std::string>(parse_parameter_value("section", "twin_i_beam")), "twin_i_beam");
   // 1 in^4 = 4.162314256e-7 m^4; 1 in^2 = 6.4516e-4 m^2.
   EXPECT_EQ(std::get<std::string>(parse_parameter_value(
-                "section", "{table: [[1 m, 1 in^4, 1 in^2], [2 m, 0.1, 0.5]]}")),
+                "section", "{table: [[1 m, 1 in^4, 1 in^2], [2 m, 0.1 m^4, 0.5 m^2]]}")),
             "{\"table\":[[1,4.162314256e-07,0.00064516],[2,0.1,0.5]]}");
   EXPECT_EQ(std::get<std::string>(
-                parse_parameter_value("section", "{family: box, web: 10 in, flange: 0.3}")),
+                parse_parameter_value("section", "{family: box, web: 10 in, flange: 0.3 m}")),
             "{\"family\":\"box\",\"flange\":0.3,\"web\":0.254}");
 }
 

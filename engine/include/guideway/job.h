@@ -47,6 +47,23 @@ struct SweepDim {
   std::size_t size() const { return values.empty() ? 0 : values.front().size(); }
 };
 
+// Limits on the work a job may ask for (hardening issue 12, item 4), checked before any case
+// runs. Defaults suit a 24 GB machine; `--max-cases` and `--max-memory` raise them.
+struct JobLimits {
+  std::size_t max_cases = 10'000'000;
+  double max_memory = 16e9;  // bytes, estimated (JobEstimate)
+};
+
+// Upper bound of what a job holds while it runs and in its cube: cases times the per-case state
+// (outputs, journal record, case id, histories), from the largest k, modes, harmonics,
+// steps_per_span, La and Lp of the sweep; and a rough single-core time.
+struct JobEstimate {
+  double bytes_per_case = 0;
+  double bytes = 0;
+  double seconds_per_case = 0;  // one core, from the reference partial case (README)
+  double seconds = 0;
+};
+
 struct Job {
   std::string path;       // as given
   std::string name;       // names the default output results/<name>.h5
@@ -54,6 +71,8 @@ struct Job {
   std::string solver;     // partial | coupled | auto
   std::string yaml_text;  // the job text itself (provenance)
   std::string sha256;     // hex SHA-256 of yaml_text
+  std::string units;      // job-level `units:` ("si", "us", or "" when not given): bare numbers
+                          // (si) and the display units of plan, status and cube attributes
   ParamSet fixed;
   std::vector<SweepDim> dims;
   std::vector<std::string> outputs;  // requested outputs (empty = all of the study)
@@ -70,8 +89,22 @@ struct Job {
 
 // Parses and validates a job file; throws JobError listing every problem, or an IoError
 // (exit code 3) if the file cannot be read.
-Job load_job(const std::filesystem::path& path);
-Job parse_job(const std::string& yaml_text, const std::string& file_label);
+// The job file must be a regular file of at most kMaxJobFileBytes; a YAML document whose
+// aliases would expand to more than kMaxYamlNodes nodes is refused before it is expanded.
+// `bare` = BareNumbers::SI reads bare dimensional numbers as SI (the command line's --units si);
+// the job's own `units: si` does the same.
+inline constexpr std::size_t kMaxJobFileBytes = 8u << 20;
+inline constexpr std::size_t kMaxYamlNodes = 2'000'000;
+Job load_job(const std::filesystem::path& path, const JobLimits& limits = {},
+             BareNumbers bare = BareNumbers::Reject);
+Job parse_job(const std::string& yaml_text, const std::string& file_label,
+              const JobLimits& limits = {}, BareNumbers bare = BareNumbers::Reject);
+
+// Estimated memory and time of a job (see JobEstimate).
+JobEstimate estimate_job(const Job& job);
+
+// "1.2 GB", "350 MB", "4 kB".
+std::string format_bytes(double bytes);
 
 // Case id of a completed spec (see Job::case_id).
 std::string case_id_of(const CaseSpec& spec);

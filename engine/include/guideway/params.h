@@ -23,6 +23,20 @@ using ParamSet = std::map<std::string, ParamValue, std::less<>>;
 
 enum StudyMask : unsigned { kResponse = 1u, kDesign = 2u, kBothStudies = 3u };
 
+// When complete_parameters fills a key's default (the key absent).
+enum class DefaultWhen {
+  Never,       // required or optional without a default
+  Always,      // every case of either study (if the study takes the key)
+  Design,      // design studies only
+  Response,    // response studies only (and only when `default_unless` is absent too)
+  DeriveSpan,  // when the span follows from a section: design studies, or a response with height
+};
+
+// How a bare number for a dimensional key is read: an error (the default: "100" could be ft or
+// m), or the canonical SI unit (job `units: si`, command line `--units si`). Zero is accepted
+// bare either way (it is zero in every unit).
+enum class BareNumbers { Reject, SI };
+
 struct ParamInfo {
   std::string name;
   Quantity quantity;
@@ -35,6 +49,15 @@ struct ParamInfo {
   bool max_inclusive = true;
   // Text keys: allowed names (empty = free text such as a table).
   std::vector<std::string> choices;
+  // The default, in canonical form, filled by complete_parameters (see DefaultWhen). A default
+  // that depends on another key is a rule: default_rule "k" (modes) or "2k" (harmonics).
+  DefaultWhen default_when = DefaultWhen::Never;
+  std::optional<ParamValue> default_value;
+  std::string default_rule;
+  std::string default_unless;  // no default when this key is given (La/attachment_length, ...)
+  std::string default_text;    // as documented: "0.25", "5e6 psi", "k", "2k"
+  // One line: the description followed by "(default ...)" when there is one.
+  std::string doc_line() const;
 };
 
 // Raised for a bad parameter: names the key and the rule it broke.
@@ -67,7 +90,21 @@ std::vector<ParamError> parameter_problems(std::string_view study, std::string_v
 // Converts one value as typed on the command line (`guideway case key=value`) with the same
 // rules as a job file: the text is read as a YAML scalar or flow value ("100 ft", "[90 mph,
 // 120 mph]", "{table: [[2 Hz, 0.04 g]]}"). Throws ParamError naming the key.
-ParamValue parse_parameter_value(std::string_view key, const std::string& text);
+ParamValue parse_parameter_value(std::string_view key, const std::string& text,
+                                 BareNumbers bare = BareNumbers::Reject);
+
+// The canonical form of every number a case holds: rounded to 15 significant digits (the digits
+// that case ids hash), so the value hashed is the value run and the value the cube stores
+// ("0.07500000000000001" from a range is 0.075; "1.5000000000000002" is 1.5).
+double canonical_number(double x);
+
+// A number as messages show it: whole numbers as integers ("0", "65536", "1000000"), others in
+// the shortest form that reads back ("0.05", "1e-12").
+std::string display_number(double x);
+
+// The catalogue as one JSON object (name, quantity, studies, description, range, choices,
+// default, SI unit, accepted units) for schemas/make_job_schema.py and the docs.
+std::string catalogue_json();
 
 // Canonical text of a value, stable across runs and platforms (doubles as the shortest text that reads back
 // to the same double, at most 17 digits; -0 as 0).

@@ -42,7 +42,8 @@ struct Plan {
   std::size_t owned_cells() const;
 };
 
-Plan make_plan(const Job& job, Shard shard = {});
+// `stop` (optional): planning ends early, leaving ids unset, when it becomes true.
+Plan make_plan(const Job& job, Shard shard = {}, const std::atomic<bool>* stop = nullptr);
 // Fingerprint of the planned ids and the shard (FNV-1a 64-bit, hex), recorded in the journal
 // header; a journal of another plan has its records carried over by case id.
 std::string plan_fingerprint(const Plan& plan);

@@ -7,7 +7,9 @@
 // exactly the double nearest to 30.48, the same as typing 30.48 (case ids depend on this).
 #include "guideway/units.h"
 
+#include <cctype>
 #include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -269,24 +271,104 @@ std::string_view quantity_name(Quantity q) {
   return "a value";
 }
 
-double parse_quantity(std::string_view text, Quantity q) {
+namespace {
+
+bool is_non_finite_word(std::string_view s) {
+  if (!s.empty() && (s.front() == '+' || s.front() == '-')) s.remove_prefix(1);
+  std::string lower;
+  for (char c : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower == ".nan" || lower == "nan" || lower == ".inf" || lower == "inf" ||
+         lower == "infinity";
+}
+
+}  // namespace
+
+QuantityText read_quantity(std::string_view text, Quantity q) {
   if (q == Quantity::Text) throw UnitError("a name has no numeric value: \"" + std::string(text) + "\"");
   const std::string_view s = trim(text);
+  if (is_non_finite_word(s)) fail(q, text, "not a finite number");
   std::string_view number = s;
   if (!number.empty() && number.front() == '+') number.remove_prefix(1);
   double value = 0.0;
   const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), value,
                                          std::chars_format::general);
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars leaves value unset: tell overflow (1e400) from underflow (1e-400).
+    const std::string digits(number.data(), end);
+    const double approx = std::strtod(digits.c_str(), nullptr);
+    fail(q, text, std::isinf(approx) ? "not a finite number: beyond the range of a double"
+                                     : "too small to represent: below the range of a double");
+  }
   if (ec != std::errc() || end == number.data()) fail(q, text, "no number at the start");
   if (!std::isfinite(value)) fail(q, text, "not a finite number");
   const std::string_view unit = trim(std::string_view(end, number.data() + number.size() - end));
   if (unit.empty()) {
     if (q == Quantity::Integer && value != std::floor(value)) fail(q, text, "not a whole number");
-    return value;
+    return {value, true};
   }
   if (q == Quantity::Dimensionless || q == Quantity::Integer || lookup(unit, q) == nullptr)
     fail(q, text, why_not(unit, q));
-  return apply(value, lookup(unit, q)->factor);
+  const double si = apply(value, lookup(unit, q)->factor);
+  if (!std::isfinite(si)) fail(q, text, "not a finite number in SI units");
+  return {si, false};
+}
+
+double parse_quantity(std::string_view text, Quantity q) { return read_quantity(text, q).value; }
+
+bool is_dimensional(Quantity q) {
+  return q != Quantity::Dimensionless && q != Quantity::Integer && q != Quantity::Text;
+}
+
+std::vector<std::string> unit_symbols(Quantity q) {
+  std::vector<std::string> out;
+  for (const auto& u : units_of(q)) out.emplace_back(u.symbol);
+  return out;
+}
+
+std::string with_units_hint(std::string_view number, Quantity q) {
+  const char* us = "";
+  const char* si = "";
+  switch (q) {
+    case Quantity::Length: us = "ft"; si = "m"; break;
+    case Quantity::Speed: us = "mph"; si = "m/s"; break;
+    case Quantity::Force: us = "lb"; si = "N"; break;
+    case Quantity::Frequency: us = "Hz"; si = ""; break;
+    case Quantity::Pressure: us = "psi"; si = "Pa"; break;
+    case Quantity::Density: us = "lb/ft^3"; si = "kg/m^3"; break;
+    case Quantity::FlexuralRigidity: us = "lb*in^2"; si = "N*m^2"; break;
+    case Quantity::MassPerLength: us = "slug/ft"; si = "kg/m"; break;
+    case Quantity::Acceleration: us = "g"; si = "m/s^2"; break;
+    case Quantity::SecondMoment: us = "in^4"; si = "m^4"; break;
+    case Quantity::Area: us = "in^2"; si = "m^2"; break;
+    default: return std::string(number);
+  }
+  std::string out = "\"" + std::string(number) + " " + us + "\"";
+  if (*si) out += " or \"" + std::string(number) + " " + si + "\"";
+  return out;
+}
+
+DisplayValue to_display(double value_si, std::string_view si, std::string_view system) {
+  if (system != "us") return {value_si, std::string(si)};
+  struct Row {
+    const char* si;
+    const char* us;
+    Quantity q;
+  };
+  static const Row rows[] = {{"m", "ft", Quantity::Length},
+                             {"m/s", "mph", Quantity::Speed},
+                             {"N", "lb", Quantity::Force},
+                             {"Pa", "psi", Quantity::Pressure},
+                             {"kg/m^3", "lb/ft^3", Quantity::Density},
+                             {"N m^2", "lb*in^2", Quantity::FlexuralRigidity},
+                             {"N*m^2", "lb*in^2", Quantity::FlexuralRigidity},
+                             {"kg/m", "slug/ft", Quantity::MassPerLength},
+                             {"m/s^2", "ft/s^2", Quantity::Acceleration},
+                             {"m^4", "in^4", Quantity::SecondMoment},
+                             {"m^2", "in^2", Quantity::Area}};
+  for (const Row& r : rows)
+    if (si == r.si) return {from_si(value_si, r.us, r.q), r.us};
+  if (si == "m^3/m") return {from_si(value_si, "ft^2", Quantity::Area), "ft^3/ft"};
+  return {value_si, std::string(si)};
 }
 
 double to_si(double value, std::string_view unit, Quantity q) {

@@ -56,17 +56,25 @@ std::size_t Plan::owned_cells() const {
   return n / shard.count + (n % shard.count > shard.index - 1 ? 1 : 0);
 }
 
-Plan make_plan(const Job& job, Shard shard) {
+Plan make_plan(const Job& job, Shard shard, const std::atomic<bool>* stop) {
   Plan plan;
   plan.shard = shard;
   const std::size_t n = job.case_count();
   plan.ids.resize(n);
   // Case ids are independent hashes: computed on the calling arena's threads (`run -j N` plans
   // in its arena of N), each into its own slot, so the plan is the same for any thread count.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i) plan.ids[i] = job.case_id(i);
-                    });
+  // A stop request (SIGINT) cancels the planning within one block of 256 ids.
+  tbb::task_group_context context;
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, 256),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+          context.cancel_group_execution();
+          return;
+        }
+        for (std::size_t i = r.begin(); i != r.end(); ++i) plan.ids[i] = job.case_id(i);
+      },
+      context);
   return plan;
 }
 
@@ -203,7 +211,12 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
 
   tbb::task_arena arena(options.jobs);
   Plan plan;
-  arena.execute([&] { plan = make_plan(job, options.shard); });
+  arena.execute([&] { plan = make_plan(job, options.shard, options.stop); });
+  if (options.stop != nullptr && options.stop->load()) {
+    SweepSummary interrupted;
+    interrupted.interrupted = true;
+    return interrupted;
+  }
   JournalHeader header;
   header.job_sha256 = job.sha256;
   header.plan_fingerprint = plan_fingerprint(plan);

@@ -7,13 +7,23 @@
 // at once. Finally every case is completed (params.h) and each distinct problem reported once.
 #include "guideway/job.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "guideway/errors.h"
@@ -46,9 +56,122 @@ using detail::YamlValueError;
 // Cases checked one by one against the cross-key rules; beyond this the first case only (the
 // rules depend on which keys are present, the same in every case, and on a few value pairs).
 constexpr std::size_t kMaxCasesChecked = 200000;
+// Values of one list (as many as a range may give, param_yaml.h expand_range).
+constexpr std::size_t kMaxListValues = 1000000;
 
-const std::vector<std::string> kTopKeys{"guideway", "name",  "study",   "solver",
-                                        "fixed",    "sweep", "outputs", "description"};
+const std::vector<std::string> kTopKeys{"guideway", "name",    "study",       "solver", "fixed",
+                                        "sweep",    "outputs", "description", "units"};
+
+// ---- the text before YAML: bytes, documents, alias expansion ----------------------------------
+
+// 1-based line and column (in bytes) of byte offset `pos`.
+YAML::Mark mark_at(const std::string& text, std::size_t pos) {
+  YAML::Mark m;
+  m.pos = static_cast<int>(pos);
+  m.line = 0;
+  m.column = 0;
+  for (std::size_t i = 0; i < pos && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++m.line;
+      m.column = 0;
+    } else {
+      ++m.column;
+    }
+  }
+  return m;
+}
+
+// Offset of the first byte that is not part of well-formed UTF-8 (RFC 3629: no overlongs, no
+// surrogates, at most U+10FFFF), or npos.
+std::size_t invalid_utf8(const std::string& t) {
+  const auto* b = reinterpret_cast<const unsigned char*>(t.data());
+  const std::size_t n = t.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;
+    if (c < 0x80) { ++i; continue; }
+    if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c == 0xE0) { len = 3; lo = 0xA0; }
+    else if (c >= 0xE1 && c <= 0xEC) len = 3;
+    else if (c == 0xED) { len = 3; hi = 0x9F; }
+    else if (c >= 0xEE && c <= 0xEF) len = 3;
+    else if (c == 0xF0) { len = 4; lo = 0x90; }
+    else if (c >= 0xF1 && c <= 0xF3) len = 4;
+    else if (c == 0xF4) { len = 4; hi = 0x8F; }
+    else return i;
+    if (i + len > n) return i;
+    if (b[i + 1] < lo || b[i + 1] > hi) return i;
+    for (std::size_t k = 2; k < len; ++k)
+      if (b[i + k] < 0x80 || b[i + k] > 0xBF) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+
+// Walks the YAML events once, without building nodes: counts documents and the number of nodes
+// the tree would have with every alias expanded, and stops as soon as that passes the limit (an
+// "alias bomb" of nine nested lists of nine aliases is 9^9 nodes from a few hundred bytes).
+class ExpansionCounter : public YAML::EventHandler {
+ public:
+  struct TooLarge {};
+  struct SecondDocument { YAML::Mark mark; };
+  explicit ExpansionCounter(std::size_t limit) : limit_(limit) {}
+  std::size_t documents = 0;
+  std::size_t total = 0;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents > 1) throw SecondDocument{mark};
+    sizes_.clear();
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t anchor) override { leaf(anchor); }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t anchor) override {
+    const auto it = sizes_.find(anchor);
+    add(it == sizes_.end() ? 1 : it->second);
+  }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    leaf(anchor);
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(anchor);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    open(anchor);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Open {
+    YAML::anchor_t anchor;
+    std::size_t start;
+  };
+  void add(std::size_t n) {
+    total = n > limit_ - std::min(total, limit_) ? limit_ + 1 : total + n;
+    if (total > limit_) throw TooLarge{};
+  }
+  void leaf(YAML::anchor_t anchor) {
+    add(1);
+    if (anchor != YAML::NullAnchor) sizes_[anchor] = 1;
+  }
+  void open(YAML::anchor_t anchor) {
+    stack_.push_back({anchor, total});
+    add(1);
+  }
+  void close() {
+    if (stack_.empty()) return;
+    const Open o = stack_.back();
+    stack_.pop_back();
+    if (o.anchor != YAML::NullAnchor) sizes_[o.anchor] = total - o.start;
+  }
+  std::size_t limit_;
+  std::map<YAML::anchor_t, std::size_t> sizes_;
+  std::vector<Open> stack_;
+};
 
 std::string quote(std::string_view s) {
   std::string out;
@@ -62,6 +185,7 @@ std::string quote(std::string_view s) {
 struct Reader {
   std::string file;
   std::vector<JobDiagnostic> diags;
+  BareNumbers bare = BareNumbers::Reject;
   std::set<int> duplicate_positions;  // byte offsets of repeated keys, reported once
 
   void add(const YAML::Mark& mark, std::string key, std::string message) {
@@ -121,6 +245,49 @@ bool valid_name(const std::string& s) {
   });
 }
 
+// Positions of the first case of a dimension given twice (by canonical value), if any.
+std::optional<std::pair<std::size_t, std::size_t>> first_repeat(const SweepDim& dim) {
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < dim.size(); ++i) {
+    std::string key;
+    for (std::size_t m = 0; m < dim.members.size(); ++m) {
+      key += canonical_text(dim.values[m][i]);
+      key += '\x1f';
+    }
+    const auto [it, fresh] = seen.emplace(std::move(key), i);
+    if (!fresh) return std::make_pair(it->second, i);
+  }
+  return std::nullopt;
+}
+
+std::string describe_case(const SweepDim& dim, std::size_t i) {
+  std::string s;
+  for (std::size_t m = 0; m < dim.members.size(); ++m) {
+    if (m) s += ", ";
+    s += dim.members[m] + " = " + canonical_text(dim.values[m][i]);
+  }
+  return s;
+}
+
+// Reports a dimension that holds one case twice: the cube would have two cells of one case id,
+// and only one of them would ever be filled.
+bool report_repeat(Reader& r, const SweepDim& dim, const YAML::Mark& mark, const std::string& path) {
+  const auto rep = first_repeat(dim);
+  if (!rep) return false;
+  const bool single = dim.members.size() == 1;
+  r.add(mark, path,
+        std::string(single ? "value " : "case (") + describe_case(dim, rep->second) +
+            (single ? "" : ")") + " is given twice (positions " + std::to_string(rep->first) +
+            " and " + std::to_string(rep->second) +
+            ", counting from 0" +
+            (single && find_parameter(dim.members[0]) != nullptr &&
+                     is_dimensional(find_parameter(dim.members[0])->quantity)
+                 ? ", in SI " + std::string(si_unit(find_parameter(dim.members[0])->quantity))
+                 : std::string()) +
+            "); give each value once");
+  return true;
+}
+
 // Values of one swept key: a scalar, a list, {from, to, step} or {linspace: [a, b, n]}.
 // Structured keys take a list of whole values (or one value); never their elements.
 std::vector<ParamValue> sweep_values(Reader& r, const ParamInfo& info, const YAML::Node& node,
@@ -128,7 +295,7 @@ std::vector<ParamValue> sweep_values(Reader& r, const ParamInfo& info, const YAM
   std::vector<ParamValue> out;
   auto convert = [&](const YAML::Node& item) {
     try {
-      out.push_back(detail::value_from_yaml(info, item));
+      out.push_back(detail::value_from_yaml(info, item, r.bare));
     } catch (const YamlValueError& e) {
       r.add(e.mark, path, e.what());
     }
@@ -136,6 +303,11 @@ std::vector<ParamValue> sweep_values(Reader& r, const ParamInfo& info, const YAM
   if (node.IsSequence()) {
     if (node.size() == 0) {
       r.add(node.Mark(), path, "empty list: a swept key needs at least one value");
+      return out;
+    }
+    if (node.size() > kMaxListValues) {
+      r.add(node.Mark(), path, "list of " + std::to_string(node.size()) + " values; at most " +
+                                   std::to_string(kMaxListValues) + " (as for ranges)");
       return out;
     }
     for (const auto& item : node) {
@@ -159,7 +331,7 @@ std::vector<ParamValue> sweep_values(Reader& r, const ParamInfo& info, const YAM
       return out;
     }
     try {
-      for (double v : detail::expand_range(info.name, info.quantity, node)) {
+      for (double v : detail::expand_range(info.name, info.quantity, node, r.bare)) {
         try {
           check_parameter(info, v);
           out.push_back(v);
@@ -223,7 +395,7 @@ void read_fixed(Reader& r, Parsed& p, const YAML::Node& fixed) {
       continue;
     }
     try {
-      p.job.fixed[info->name] = detail::value_from_yaml(*info, kv.second);
+      p.job.fixed[info->name] = detail::value_from_yaml(*info, kv.second, r.bare);
     } catch (const YamlValueError& e) {
       r.add(e.mark, path, e.what());
     }
@@ -247,7 +419,8 @@ void read_block_keys(Reader& r, Parsed& p, const YAML::Node& body, const std::st
     std::vector<ParamValue> values = sweep_values(r, *info, kv.second, sub);
     if (values.empty()) continue;
     if (!zip) {
-      p.job.dims.push_back(SweepDim{info->name, {info->name}, {std::move(values)}});
+      SweepDim dim{info->name, {info->name}, {std::move(values)}};
+      if (!report_repeat(r, dim, kv.second.Mark(), sub)) p.job.dims.push_back(std::move(dim));
       continue;
     }
     if (!zip_dim.values.empty() && values.size() != zip_dim.size()) {
@@ -261,7 +434,8 @@ void read_block_keys(Reader& r, Parsed& p, const YAML::Node& body, const std::st
     zip_dim.members.push_back(info->name);
     zip_dim.values.push_back(std::move(values));
   }
-  if (zip && !zip_dim.members.empty()) p.job.dims.push_back(std::move(zip_dim));
+  if (zip && !zip_dim.members.empty() && !report_repeat(r, zip_dim, body.Mark(), path))
+    p.job.dims.push_back(std::move(zip_dim));
 }
 
 void read_list_block(Reader& r, Parsed& p, const YAML::Node& body, const std::string& path,
@@ -270,6 +444,11 @@ void read_list_block(Reader& r, Parsed& p, const YAML::Node& body, const std::st
     r.add(body.Mark(), path,
           "expected a non-empty list of cases (each a mapping key: value), got " +
               detail::node_kind(body));
+    return;
+  }
+  if (body.size() > kMaxListValues) {
+    r.add(body.Mark(), path, "list of " + std::to_string(body.size()) + " cases; at most " +
+                                 std::to_string(kMaxListValues) + " (as for ranges)");
     return;
   }
   SweepDim dim;
@@ -323,14 +502,14 @@ void read_list_block(Reader& r, Parsed& p, const YAML::Node& body, const std::st
         continue;
       }
       try {
-        dim.values[m].push_back(detail::value_from_yaml(*infos[m], v));
+        dim.values[m].push_back(detail::value_from_yaml(*infos[m], v, r.bare));
       } catch (const YamlValueError& e) {
         r.add(e.mark, ipath + "." + dim.members[m], e.what());
         ok = false;
       }
     }
   }
-  if (ok) p.job.dims.push_back(std::move(dim));
+  if (ok && !report_repeat(r, dim, body.Mark(), path)) p.job.dims.push_back(std::move(dim));
 }
 
 void read_sweep(Reader& r, Parsed& p, const YAML::Node& sweep) {
@@ -422,8 +601,8 @@ void read_top(Reader& r, Parsed& p, const YAML::Node& root) {
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
     if (std::find(kTopKeys.begin(), kTopKeys.end(), key) != kTopKeys.end()) continue;
     std::string message = "unknown key " + quote(key) +
-                          "; a job file has guideway, name, study, solver, fixed, sweep, outputs "
-                          "and description";
+                          "; a job file has guideway, name, study, solver, units, fixed, sweep, "
+                          "outputs and description";
     std::string guess = detail::closest_match(key, kTopKeys);
     if (!guess.empty()) {
       message += " (did you mean " + quote(guess) + "?)";
@@ -471,6 +650,16 @@ void read_top(Reader& r, Parsed& p, const YAML::Node& root) {
       r.add(description.Mark(), "description", "expected one line of text, got " +
                                                    (description.IsScalar() ? std::string("several lines")
                                                                            : detail::node_kind(description)));
+  }
+  if (const YAML::Node units = root["units"]) {
+    if (!scalar_is(units, {"si", "us"})) {
+      r.add(units.Mark(), "units",
+            "expected si (bare numbers are SI; output in SI) or us (output in US customary "
+            "units), got " + detail::node_kind(units));
+    } else {
+      p.job.units = units.Scalar();
+      if (p.job.units == "si") r.bare = BareNumbers::SI;
+    }
   }
   if (const YAML::Node fixed = root["fixed"]) {
     p.fixed_mark = fixed.Mark();
@@ -581,8 +770,131 @@ std::string case_id_of(const CaseSpec& spec) {
   return sha256_hex(text).substr(0, 16);
 }
 
-Job parse_job(const std::string& yaml_text, const std::string& file_label) {
+namespace {
+
+// Product of the dimension sizes, or nullopt when it does not fit in 64 bits.
+std::optional<std::uint64_t> checked_case_count(const std::vector<SweepDim>& dims, std::string& shape) {
+  std::uint64_t n = 1;
+  bool overflow = false;
+  for (const auto& d : dims) {
+    if (!shape.empty()) shape += " x ";
+    shape += std::to_string(d.size());
+    std::uint64_t next = 0;
+    if (__builtin_mul_overflow(n, static_cast<std::uint64_t>(d.size()), &next)) overflow = true;
+    n = next;
+  }
+  if (overflow) return std::nullopt;
+  return n;
+}
+
+std::string count_text(const std::vector<SweepDim>& dims) {
+  double log2 = 0;
+  for (const auto& d : dims) log2 += std::log2(static_cast<double>(std::max<std::size_t>(d.size(), 1)));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "about 2^%.0f", log2);
+  return buf;
+}
+
+}  // namespace
+
+std::string format_bytes(double bytes) {
+  const char* units[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};
+  int u = 0;
+  while (bytes >= 1000 && u < 6) {
+    bytes /= 1000;
+    ++u;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, bytes < 10 && u > 0 ? "%.1f %s" : "%.0f %s", bytes, units[u]);
+  return buf;
+}
+
+JobEstimate estimate_job(const Job& job) {
+  // Largest value of a key over the fixed parameters and every swept value (an upper bound for
+  // the largest case: dimensions are bounded independently).
+  auto largest = [&job](const char* key, double fallback) {
+    double best = -1;
+    if (const auto v = find_number(job.fixed, key)) best = *v;
+    for (const auto& d : job.dims)
+      for (std::size_t m = 0; m < d.members.size(); ++m)
+        if (d.members[m] == key)
+          for (const auto& v : d.values[m])
+            if (const double* x = std::get_if<double>(&v)) best = std::max(best, *x);
+    return best < 0 ? fallback : best;
+  };
+  const double k = largest("k", 1);
+  const double modes = largest("modes", k);
+  const double harmonics = largest("harmonics", 2 * k);
+  const double steps = largest("steps_per_span", 256);
+  const double la = largest("La", 0), lp = largest("Lp", 0);
+  // Per case: the record in the journal and the writer's queue, its id and index (~1 kB), and
+  // the outputs: about 30 scalars, 8 harmonic series and 2 per-span series, twice (record and
+  // cube cell).
+  double doubles = 2 * (30 + 8 * harmonics + 2 * k);
+  if (job.histories) {
+    // Histories: one period of the pad deflections and accelerations (5 series of k * steps
+    // samples) and the passage (steps * (k + La + Lp + 1) samples of s and of every span).
+    const double period = steps * k;
+    const double passage = steps * (k + la + lp + 1);
+    doubles += 2 * (5 * period + passage * (k + 1));
+  }
+  JobEstimate e;
+  e.bytes_per_case = 1024 + 8 * doubles;
+  const double n = static_cast<double>(job.case_count());
+  e.bytes = n * e.bytes_per_case;
+  // Time: the reference partial case (k = 3, 3 modes, 256 steps, 6 harmonics) takes ~134 us; the
+  // cost grows with steps * k * modes. Coupled cases cost ~50 times more, designs ~30 partial
+  // solves. Rough by design: it says minutes or days, not seconds.
+  double t = 134e-6 * (steps / 256) * (k * modes / 9) * std::max(1.0, harmonics / 6);
+  if (job.solver == "coupled" || job.solver == "auto") t *= 50;
+  if (job.study == "design") t *= 30;
+  e.seconds_per_case = t;
+  e.seconds = n * t;
+  return e;
+}
+
+Job parse_job(const std::string& yaml_text, const std::string& file_label, const JobLimits& limits,
+              BareNumbers bare) {
   Reader r{file_label, {}, {}};
+  r.bare = bare;
+  // Bytes first: a job file is UTF-8 text without NUL (a NUL would cut the job text stored in
+  // the cube; other bytes would break every reader of it).
+  if (const std::size_t nul = yaml_text.find('\0'); nul != std::string::npos) {
+    r.add(mark_at(yaml_text, nul), "", "NUL byte in the job file: a job file is UTF-8 text");
+    throw JobError(std::move(r.diags));
+  }
+  if (const std::size_t bad = invalid_utf8(yaml_text); bad != std::string::npos) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "byte 0x%02X is not UTF-8: a job file is UTF-8 text",
+                  static_cast<unsigned>(static_cast<unsigned char>(yaml_text[bad])));
+    r.add(mark_at(yaml_text, bad), "", buf);
+    throw JobError(std::move(r.diags));
+  }
+  // Then the YAML events, before any node is built: one document, bounded alias expansion.
+  {
+    std::istringstream in(yaml_text);
+    ExpansionCounter counter(kMaxYamlNodes);
+    try {
+      YAML::Parser parser(in);
+      while (parser.HandleNextDocument(counter)) {
+      }
+    } catch (const ExpansionCounter::TooLarge&) {
+      r.add(YAML::Mark(), "",
+            "the YAML would expand to more than " + std::to_string(kMaxYamlNodes) +
+                " nodes (anchors and aliases repeated); a job file this large is refused");
+      throw JobError(std::move(r.diags));
+    } catch (const ExpansionCounter::SecondDocument& e) {
+      r.add(e.mark, "", "a second YAML document: a job file holds one document (remove the --- "
+                        "line and what follows, or split the file)");
+      throw JobError(std::move(r.diags));
+    } catch (const YAML::ParserException& e) {
+      r.add(e.mark, "", "malformed YAML: " + e.msg);
+      throw JobError(std::move(r.diags));
+    } catch (const YAML::Exception& e) {
+      r.add(e.mark, "", "cannot read YAML: " + e.msg);
+      throw JobError(std::move(r.diags));
+    }
+  }
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -604,6 +916,31 @@ Job parse_job(const std::string& yaml_text, const std::string& file_label) {
   Parsed p;
   p.fixed_mark = YAML::Mark();
   read_top(r, p, root);
+  if (r.diags.empty()) {
+    // The number of cases, with overflow checks, and the work limits, before any case is built.
+    std::string shape;
+    const auto count = checked_case_count(p.job.dims, shape);
+    const YAML::Node sweep = root["sweep"];
+    const YAML::Mark where = sweep ? sweep.Mark() : YAML::Mark();
+    if (!count) {
+      r.add(where, "sweep", "the sweep gives " + count_text(p.job.dims) + " cases (" + shape +
+                                "): more than 2^64; at most " + std::to_string(limits.max_cases) +
+                                " (--max-cases raises the limit)");
+    } else if (*count > limits.max_cases) {
+      r.add(where, "sweep", "the sweep gives " + std::to_string(*count) + " cases (" + shape +
+                                "); at most " + std::to_string(limits.max_cases) +
+                                " (--max-cases raises the limit)");
+    } else {
+      const JobEstimate e = estimate_job(p.job);
+      if (e.bytes > limits.max_memory)
+        r.add(where, "sweep", "the job would need about " + format_bytes(e.bytes) + " (" +
+                                  std::to_string(*count) + " cases of " +
+                                  format_bytes(e.bytes_per_case) +
+                                  (p.job.histories ? ", histories included" : "") + "); at most " +
+                                  format_bytes(limits.max_memory) +
+                                  " (--max-memory raises the limit)");
+    }
+  }
   if (r.diags.empty()) check_cases(r, p);
   if (!r.diags.empty()) {
     std::stable_sort(r.diags.begin(), r.diags.end(), [](const auto& a, const auto& b) {
@@ -617,16 +954,43 @@ Job parse_job(const std::string& yaml_text, const std::string& file_label) {
   return std::move(p.job);
 }
 
-Job load_job(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw IoError("cannot read job file " + path.string() + ": it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError("cannot read job file " + path.string() + ": no such file or no permission");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw IoError("cannot read job file " + path.string());
-  return parse_job(text.str(), path.string());
+Job load_job(const std::filesystem::path& path, const JobLimits& limits, BareNumbers bare) {
+  const std::string name = path.string();
+  // Open without blocking (a FIFO would wait for a writer), then insist on a regular file of a
+  // bounded size: /dev/zero, a FIFO, a socket or a directory are refused at once.
+  const int fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) {
+    const int err = errno;
+    throw IoError("cannot read job file " + name + ": " +
+                  (err == ENOENT ? std::string("no such file") : std::strerror(err)));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw IoError("cannot read job file " + name + ": " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw IoError("cannot read job file " + name + ": it is a directory");
+  if (!S_ISREG(st.st_mode))
+    throw IoError("cannot read job file " + name + ": not a regular file (a device, FIFO or "
+                  "socket); give the path of a YAML file");
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxJobFileBytes)
+    throw IoError("cannot read job file " + name + ": " + std::to_string(st.st_size) +
+                  " bytes; a job file is at most " + std::to_string(kMaxJobFileBytes) + " bytes");
+  std::string text;
+  text.resize(static_cast<std::size_t>(st.st_size));
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw IoError("cannot read job file " + name + ": " + std::strerror(errno));
+    }
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  text.resize(got);
+  return parse_job(text, name, limits, bare);
 }
 
 }  // namespace guideway

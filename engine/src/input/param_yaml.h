@@ -31,11 +31,19 @@ const ParamInfo& lookup_for_study(std::string_view key, std::string_view study);
 
 // Converts and checks one value of `info` (a scalar, or the structured form of a structured
 // key). Throws YamlValueError at the offending node.
-ParamValue value_from_yaml(const ParamInfo& info, const YAML::Node& node);
+// A bare number for a dimensional key is an error unless `bare` is BareNumbers::SI.
+ParamValue value_from_yaml(const ParamInfo& info, const YAML::Node& node,
+                           BareNumbers bare = BareNumbers::Reject);
+
+// "<number> [unit]" of quantity q in canonical SI (canonical_number), with the bare-number rule.
+// Throws UnitError.
+double number_from_text(const std::string& key, const std::string& text, Quantity q,
+                        BareNumbers bare);
 
 // Numbers of a {from, to, step} or {linspace: [a, b, n]} mapping, in SI, of quantity q.
 // `to` is included when within 1e-9 step. Throws YamlValueError.
-std::vector<double> expand_range(const std::string& key, Quantity q, const YAML::Node& node);
+std::vector<double> expand_range(const std::string& key, Quantity q, const YAML::Node& node,
+                                 BareNumbers bare = BareNumbers::Reject);
 bool is_range(const YAML::Node& node);
 
 // Closest candidate by edit distance, or "" when none is close enough to suggest.

@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <set>
 
@@ -37,102 +38,158 @@ ParamInfo entry(std::string name, Quantity q, unsigned studies, std::string desc
   return p;
 }
 
+// Attaches a default: a number or name in canonical form, shown as `text` in the docs.
+ParamInfo with_default(ParamInfo p, DefaultWhen when, ParamValue value, std::string text = {},
+                       std::string unless = {}) {
+  if (const double* d = std::get_if<double>(&value)) value = canonical_number(*d);
+  p.default_when = when;
+  p.default_text = text.empty() ? canonical_text(value) : std::move(text);
+  p.default_value = std::move(value);
+  p.default_unless = std::move(unless);
+  return p;
+}
+
+// A default computed from k (modes = k, harmonics = 2k).
+ParamInfo with_rule(ParamInfo p, std::string rule) {
+  p.default_when = DefaultWhen::Always;
+  p.default_rule = rule;
+  p.default_text = std::move(rule);
+  return p;
+}
+
 const std::vector<std::string> kSectionNames{"twin_i_beam", "box", "single_i"};
 const std::vector<std::string> kComfortNames{"dot-tlv-1975", "iso2631-1974-reduced-comfort"};
 
+// Bounds where the numerics stop being valid (hardening issue 12, item 4). Beyond them a case
+// would not be "done" with a meaningful number: 40000 modes give Ym 5e24 (the modal sums lose
+// every digit), La = 1e6 allocates 7 GB of passage, camber = 1e300 overflows to NaN.
+constexpr double kMaxModesPerSpan = 50;  // modes per unit <= 50 k (checked with k below)
+constexpr double kMaxLengthRatio = 20;   // La, Lp: a vehicle up to 20 spans long
+constexpr double kMaxCamber = 1e3;       // |camber| in y* (seed Fig. 3.12-3.15 use <= 2)
+
 std::vector<ParamInfo> build_catalogue() {
   using Q = Quantity;
+  using W = DefaultWhen;
   const unsigned R = kResponse, D = kDesign, B = kBothStudies;
+  const double psi = parse_quantity("5e6 psi", Q::Pressure);
+  const double pcf = parse_quantity("150 lb/ft^3", Q::Density);
   return {
       // Nondimensional groups (seed Table 2.1).
-      entry("k", Q::Integer, B, "spans per continuous unit (1 = single span)", 1, true, 20),
-      entry("modes", Q::Integer, B, "beam modes per unit (default k: one band)", 1),
-      entry("Vc", Q::Dimensionless, R, "crossing frequency ratio v / (l_s f*)", 0, false),
-      entry("La", Q::Dimensionless, R, "suspension separation ratio l_a / l_s (default 0)", 0),
-      entry("Lp", Q::Dimensionless, R, "pad length ratio l_p / l_s (default 0)", 0),
-      entry("xi_m", Q::Dimensionless, B, "span modal damping ratio, every mode (default 0)", 0, true,
-            1, false),
-      entry("Omega", Q::Dimensionless, R, "span to vehicle frequency ratio f* / f_v", 0, false),
-      entry("M", Q::Dimensionless, R, "vehicle to span mass ratio (m_v + m_u) / (rho a l_s)", 0),
-      entry("K", Q::Dimensionless, B, "primary to secondary stiffness ratio k_sr / k_b (default 10)",
-            0, false),
-      entry("Mu", Q::Dimensionless, B, "unsprung to sprung mass ratio m_u / m_v (default 0)", 0),
-      entry("Iv", Q::Dimensionless, B,
-            "pitch inertia ratio I_v / (m_v l_a^2 / 12) (default 1: body uniform over l_a)", 0,
-            false),
-      entry("xi_v", Q::Dimensionless, B, "vehicle suspension damping ratio (default 0.25)", 0),
-      entry("camber", Q::Dimensionless, B,
-            "cosine camber amplitude at mid-span, in units of y* (default 0)"),
-      entry("harmonics", Q::Integer, B, "Fourier terms of the suspension deflections (default 2k)",
-            1, true, 500),
+      with_default(entry("k", Q::Integer, B, "spans per continuous unit (1 = single span)", 1, true, 20),
+                   W::Always, 1.0),
+      with_rule(entry("modes", Q::Integer, B, "beam modes per unit (k: one band; at most 50 k)", 1,
+                      true, 1000),
+                "k"),
+      entry("Vc", Q::Dimensionless, R, "crossing frequency ratio v / (l_s f*)", 0, false, 100),
+      with_default(entry("La", Q::Dimensionless, R, "suspension separation ratio l_a / l_s", 0, true,
+                         kMaxLengthRatio),
+                   W::Response, 0.0, "", "attachment_length"),
+      with_default(entry("Lp", Q::Dimensionless, R, "pad length ratio l_p / l_s", 0, true,
+                         kMaxLengthRatio),
+                   W::Response, 0.0, "", "pad_length"),
+      with_default(entry("xi_m", Q::Dimensionless, B, "span modal damping ratio, every mode", 0, true,
+                         1, false),
+                   W::Always, 0.0),
+      entry("Omega", Q::Dimensionless, R, "span to vehicle frequency ratio f* / f_v", 0, false, 1e3),
+      entry("M", Q::Dimensionless, R, "vehicle to span mass ratio (m_v + m_u) / (rho a l_s)", 0, true,
+            1e3),
+      with_default(entry("K", Q::Dimensionless, B, "primary to secondary stiffness ratio k_sr / k_b",
+                         0, false, 1e6),
+                   W::Always, 10.0),
+      with_default(entry("Mu", Q::Dimensionless, B, "unsprung to sprung mass ratio m_u / m_v", 0, true,
+                         1e3),
+                   W::Always, 0.0),
+      with_default(entry("Iv", Q::Dimensionless, B,
+                         "pitch inertia ratio I_v / (m_v l_a^2 / 12) (1: body uniform over l_a)", 0,
+                         false, 1e3),
+                   W::Always, 1.0),
+      with_default(entry("xi_v", Q::Dimensionless, B, "vehicle suspension damping ratio", 0, true, 100),
+                   W::Always, 0.25),
+      with_default(entry("camber", Q::Dimensionless, B,
+                         "cosine camber amplitude at mid-span, in units of y*", -kMaxCamber, true,
+                         kMaxCamber),
+                   W::Always, 0.0),
+      with_rule(entry("harmonics", Q::Integer, B, "Fourier terms of the suspension deflections", 1,
+                      true, 500),
+                "2k"),
       // Dimensional alternatives.
-      entry("speed", Q::Speed, B, "vehicle speed v", 0, false),
-      entry("span_length", Q::Length, B, "span length l_s", 0, false),
+      entry("speed", Q::Speed, B, "vehicle speed v", 0, false, 1e3),
+      entry("span_length", Q::Length, B, "span length l_s", 0, false, 1e4),
       entry("weight", Q::Force, B, "vehicle weight W = (m_v + m_u) g", 0, false),
-      entry("pad_length", Q::Length, B, "pad length l_p (design default 0)", 0),
-      entry("attachment_length", Q::Length, B,
-            "distance l_a between front and rear suspension (design default 0)", 0),
-      entry("fv", Q::Frequency, B, "vehicle heave natural frequency f_v (secondary springs)", 0,
-            false),
+      with_default(entry("pad_length", Q::Length, B, "pad length l_p (response default: Lp = 0)", 0),
+                   W::Design, 0.0, "0 m"),
+      with_default(entry("attachment_length", Q::Length, B,
+                         "distance l_a between front and rear suspension (response default: La = 0)",
+                         0),
+                   W::Design, 0.0, "0 m"),
+      entry("fv", Q::Frequency, B, "vehicle heave natural frequency f_v (secondary springs)", 0, false,
+            1e4),
       entry("EI", Q::FlexuralRigidity, R, "span flexural rigidity (with mass_per_length)", 0, false),
       entry("mass_per_length", Q::MassPerLength, R, "span mass per unit length rho a (with EI)", 0,
             false),
       entry("height", Q::Length, R,
             "span section height: EI and mass_per_length follow from section, E and density", 0,
-            false),
-      entry("section", Q::Text, B,
-            "section family: twin_i_beam (seed Fig. 4.3), box, single_i, {table: [[h, I, area], "
-            "...]} or {family: NAME, <dimension>: <length>, ...} (default twin_i_beam)",
-            -kInf, true, kInf, true, kSectionNames),
-      entry("E", Q::Pressure, B, "elastic modulus of the span material (default 5e6 psi)", 0, false),
-      entry("density", Q::Density, B,
-            "mass density, or weight density by its unit (kN/m^3), of the span material (default "
-            "150 lb/ft^3)",
-            0, false),
+            false, 1e3),
+      with_default(entry("section", Q::Text, B,
+                         "section family: twin_i_beam (seed Fig. 4.3), box, single_i, {table: [[h, I, "
+                         "area], ...]} or {family: NAME, <dimension>: <length>, ...}",
+                         -kInf, true, kInf, true, kSectionNames),
+                   W::DeriveSpan, std::string("twin_i_beam")),
+      with_default(entry("E", Q::Pressure, B, "elastic modulus of the span material", 0, false),
+                   W::DeriveSpan, psi, "5e6 psi"),
+      with_default(entry("density", Q::Density, B,
+                         "mass density, or weight density by its unit (kN/m^3), of the span material",
+                         0, false),
+                   W::DeriveSpan, pcf, "150 lb/ft^3"),
       // Design study.
-      entry("comfort", Q::Text, D,
-            "ride comfort specification: dot-tlv-1975 (seed Fig. 4.1), "
-            "iso2631-1974-reduced-comfort, or {table: [[frequency, rms acceleration], ...]} "
-            "(default dot-tlv-1975)",
-            -kInf, true, kInf, true, kComfortNames),
-      entry("comfort_scale", Q::Dimensionless, D, "multiplies the permissible rms levels (default 1)",
-            0, false),
-      entry("camber_min", Q::Dimensionless, D, "lowest camber (units of y*) the design must tolerate"),
-      entry("camber_max", Q::Dimensionless, D, "highest camber (units of y*) the design must tolerate"),
+      with_default(entry("comfort", Q::Text, D,
+                         "ride comfort specification: dot-tlv-1975 (seed Fig. 4.1), "
+                         "iso2631-1974-reduced-comfort, or {table: [[frequency, rms acceleration], "
+                         "...]}",
+                         -kInf, true, kInf, true, kComfortNames),
+                   W::Design, std::string("dot-tlv-1975")),
+      with_default(entry("comfort_scale", Q::Dimensionless, D, "multiplies the permissible rms levels",
+                         0, false, 1e3),
+                   W::Design, 1.0),
+      entry("camber_min", Q::Dimensionless, D, "lowest camber (units of y*) the design must tolerate",
+            -kMaxCamber, true, kMaxCamber),
+      entry("camber_max", Q::Dimensionless, D, "highest camber (units of y*) the design must tolerate",
+            -kMaxCamber, true, kMaxCamber),
       entry("check_speeds", Q::Speed, D,
             "lower speeds at which the design is also checked (seed Fig. 4.4): a list, {from, to, "
             "step} or {linspace: [a, b, n]}"),
       entry("peak_limit", Q::Acceleration, D, "limit on the peak body acceleration (optional)", 0,
             false),
-      entry("vc_min", Q::Dimensionless, D, "lower end of the Vc bracket of the design iteration "
-            "(default 0.05)", 0, false),
-      entry("vc_max", Q::Dimensionless, D, "upper end of the Vc bracket of the design iteration "
-            "(default 4)", 0, false),
+      with_default(entry("vc_min", Q::Dimensionless, D,
+                         "lower end of the Vc bracket of the design iteration", 0, false, 100),
+                   W::Design, 0.05),
+      with_default(entry("vc_max", Q::Dimensionless, D,
+                         "upper end of the Vc bracket of the design iteration", 0, false, 100),
+                   W::Design, 4.0),
       // Model settings.
-      entry("steps_per_span", Q::Integer, B, "time steps per span crossing (default 256)", 16, true,
-            65536),
-      entry("frame", Q::Text, R,
-            "frame of the Fourier series: common (both pads as functions of the front position, "
-            "Appendix F) or rear (default common)",
-            -kInf, true, kInf, true, {"common", "rear"}),
-      entry("force_threshold", Q::Dimensionless, B,
-            "force variation above which the partially coupled model is flagged (default 0.15, "
-            "seed 3.5)",
-            0, false),
-      entry("max_crossings", Q::Integer, B,
-            "span crossings allowed to reach the periodic steady state (default 60)", 2, true,
-            10000),
-      entry("steady_tol", Q::Dimensionless, B, "relative tolerance of the steady state (default 1e-4)",
-            0, false),
+      with_default(entry("steps_per_span", Q::Integer, B, "time steps per span crossing", 16, true,
+                         65536),
+                   W::Always, 256.0),
+      with_default(entry("frame", Q::Text, R,
+                         "frame of the Fourier series: common (both pads as functions of the front "
+                         "position, Appendix F) or rear",
+                         -kInf, true, kInf, true, {"common", "rear"}),
+                   W::Response, std::string("common")),
+      with_default(entry("force_threshold", Q::Dimensionless, B,
+                         "force variation above which the partially coupled model is flagged (seed "
+                         "3.5)",
+                         0, false),
+                   W::Always, 0.15),
+      with_default(entry("max_crossings", Q::Integer, B,
+                         "span crossings allowed to reach the periodic steady state", 2, true, 10000),
+                   W::Always, 60.0),
+      with_default(entry("steady_tol", Q::Dimensionless, B, "relative tolerance of the steady state",
+                         0, false),
+                   W::Always, 1e-4),
   };
 }
 
-std::string fmt_g(double x) {
-  if (x == 0.0) x = 0.0;  // -0 -> 0
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
+std::string fmt_g(double x) { return display_number(x); }
 
 std::string with_unit(double x, Quantity q) {
   const std::string_view u = si_unit(q);
@@ -147,6 +204,12 @@ std::string quote(std::string_view s) {
   out.append(s);
   out.push_back('"');
   return out;
+}
+
+std::string trim_copy(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return std::string(s);
 }
 
 std::string list_names(const std::vector<std::string>& names) {
@@ -200,14 +263,14 @@ bool structured_key(std::string_view name) {
 using detail::YamlValueError;
 
 double scalar_number(const std::string& key, const YAML::Node& node, Quantity q, double min,
-                     bool min_inclusive, const std::string& what) {
+                     bool min_inclusive, const std::string& what, BareNumbers bare) {
   if (!node.IsScalar())
     throw YamlValueError(key, what + ": expected " + std::string(quantity_name(q)) + ", got " +
                                   detail::node_kind(node),
                          node.Mark());
   double v = 0.0;
   try {
-    v = parse_quantity(node.Scalar(), q);
+    v = detail::number_from_text(key, node.Scalar(), q, bare);
   } catch (const UnitError& e) {
     throw YamlValueError(key, what + ": " + e.what(), node.Mark());
   }
@@ -218,16 +281,16 @@ double scalar_number(const std::string& key, const YAML::Node& node, Quantity q,
   return v;
 }
 
-std::string speeds_json(const std::string& key, const YAML::Node& node) {
+std::string speeds_json(const std::string& key, const YAML::Node& node, BareNumbers bare) {
   std::vector<double> speeds;
   if (node.IsScalar()) {
-    speeds.push_back(scalar_number(key, node, Quantity::Speed, 0, false, "speed"));
+    speeds.push_back(scalar_number(key, node, Quantity::Speed, 0, false, "speed", bare));
   } else if (node.IsSequence()) {
     if (node.size() == 0) throw YamlValueError(key, "empty list of speeds", node.Mark());
     for (const auto& item : node)
-      speeds.push_back(scalar_number(key, item, Quantity::Speed, 0, false, "speed"));
+      speeds.push_back(scalar_number(key, item, Quantity::Speed, 0, false, "speed", bare));
   } else if (detail::is_range(node)) {
-    speeds = detail::expand_range(key, Quantity::Speed, node);
+    speeds = detail::expand_range(key, Quantity::Speed, node, bare);
     for (double s : speeds)
       if (s <= 0)
         throw YamlValueError(key, "speeds must be > 0 m/s, got " + with_unit(s, Quantity::Speed),
@@ -247,7 +310,8 @@ std::string speeds_json(const std::string& key, const YAML::Node& node) {
 // {table: [[c0, c1, ...], ...]} with one quantity per column, every entry > 0, first column
 // strictly increasing, at least two rows.
 std::string table_json(const std::string& key, const YAML::Node& table,
-                       const std::vector<std::pair<Quantity, std::string>>& columns) {
+                       const std::vector<std::pair<Quantity, std::string>>& columns,
+                       BareNumbers bare) {
   if (!table.IsSequence() || table.size() < 2)
     throw YamlValueError(key, "a table is a list of at least two rows [" + [&] {
       std::string s;
@@ -266,7 +330,8 @@ std::string table_json(const std::string& key, const YAML::Node& table,
     out += r ? ",[" : "[";
     for (std::size_t c = 0; c < columns.size(); ++c) {
       const double v = scalar_number(key, row[c], columns[c].first, 0, false,
-                                     "table row " + std::to_string(r + 1) + " " + columns[c].second);
+                                     "table row " + std::to_string(r + 1) + " " + columns[c].second,
+                                     bare);
       if (c == 0) {
         if (v <= previous)
           throw YamlValueError(key, "table rows must be in increasing " + columns[0].second +
@@ -283,7 +348,7 @@ std::string table_json(const std::string& key, const YAML::Node& table,
   return out + "]}";
 }
 
-std::string named_or_table(const ParamInfo& info, const YAML::Node& node) {
+std::string named_or_table(const ParamInfo& info, const YAML::Node& node, BareNumbers bare) {
   const std::string& key = info.name;
   if (node.IsScalar()) {
     const std::string& name = node.Scalar();
@@ -306,7 +371,8 @@ std::string named_or_table(const ParamInfo& info, const YAML::Node& node) {
                              kv.first.Mark());
     if (!node["table"]) throw YamlValueError(key, "expected {table: [[frequency, rms], ...]}", node.Mark());
     return table_json(key, node["table"], {{Quantity::Frequency, "frequency"},
-                                           {Quantity::Acceleration, "rms acceleration"}});
+                                           {Quantity::Acceleration, "rms acceleration"}},
+                      bare);
   }
   // section
   if (node["table"]) {
@@ -315,7 +381,8 @@ std::string named_or_table(const ParamInfo& info, const YAML::Node& node) {
                            node.Mark());
     return table_json(key, node["table"], {{Quantity::Length, "height"},
                                            {Quantity::SecondMoment, "I"},
-                                           {Quantity::Area, "area"}});
+                                           {Quantity::Area, "area"}},
+                      bare);
   }
   if (!node["family"])
     throw YamlValueError(key,
@@ -336,7 +403,7 @@ std::string named_or_table(const ParamInfo& info, const YAML::Node& node) {
       throw YamlValueError(key, "section dimension names are letters, digits and _, got " +
                                     quote(name),
                            kv.first.Mark());
-    dims[name] = scalar_number(key, kv.second, Quantity::Length, 0, true, "section " + name);
+    dims[name] = scalar_number(key, kv.second, Quantity::Length, 0, true, "section " + name, bare);
   }
   std::string out = "{\"family\":\"" + family.Scalar() + "\"";
   for (const auto& [name, v] : dims) out += ",\"" + name + "\":" + detail::format_number(v);
@@ -358,9 +425,6 @@ struct Checker {
   }
 };
 
-void put_default(ParamSet& out, const std::string& key, ParamValue value) {
-  if (out.find(key) == out.end()) out.emplace(key, std::move(value));
-}
 
 }  // namespace
 
@@ -426,7 +490,8 @@ bool is_range(const YAML::Node& node) {
   return node.IsMap() && (node["from"] || node["to"] || node["step"] || node["linspace"]);
 }
 
-std::vector<double> expand_range(const std::string& key, Quantity q, const YAML::Node& node) {
+std::vector<double> expand_range(const std::string& key, Quantity q, const YAML::Node& node,
+                                 BareNumbers bare) {
   constexpr std::size_t kMaxValues = 1000000;
   if (node["linspace"]) {
     for (const auto& kv : node)
@@ -438,18 +503,19 @@ std::vector<double> expand_range(const std::string& key, Quantity q, const YAML:
     if (!l.IsSequence() || l.size() != 3)
       throw YamlValueError(key, "expected {linspace: [a, b, n]}, got linspace: " + node_kind(l),
                            l.Mark());
-    const double a = scalar_number(key, l[0], q, -kInf, true, "linspace start");
-    const double b = scalar_number(key, l[1], q, -kInf, true, "linspace end");
-    const double n = scalar_number(key, l[2], Quantity::Integer, 1, true, "linspace count");
+    const double a = scalar_number(key, l[0], q, -kInf, true, "linspace start", bare);
+    const double b = scalar_number(key, l[1], q, -kInf, true, "linspace end", bare);
+    const double n = scalar_number(key, l[2], Quantity::Integer, 1, true, "linspace count", bare);
     if (n > static_cast<double>(kMaxValues))
       throw YamlValueError(key, "linspace count is at most 1000000", l[2].Mark());
     const auto count = static_cast<std::size_t>(n);
     std::vector<double> out(count);
     for (std::size_t i = 0; i < count; ++i)
-      out[i] = count == 1 ? a
-               : i + 1 == count
-                   ? b
-                   : a + (b - a) * static_cast<double>(i) / static_cast<double>(count - 1);
+      out[i] = canonical_number(
+          count == 1 ? a
+          : i + 1 == count
+              ? b
+              : a + (b - a) * static_cast<double>(i) / static_cast<double>(count - 1));
     return out;
   }
   for (const auto& kv : node) {
@@ -463,9 +529,9 @@ std::vector<double> expand_range(const std::string& key, Quantity q, const YAML:
       throw YamlValueError(key, std::string("a range needs from, to and step; ") + part +
                                     " is missing",
                            node.Mark());
-  const double from = scalar_number(key, node["from"], q, -kInf, true, "from");
-  const double to = scalar_number(key, node["to"], q, -kInf, true, "to");
-  const double step = scalar_number(key, node["step"], q, -kInf, true, "step");
+  const double from = scalar_number(key, node["from"], q, -kInf, true, "from", bare);
+  const double to = scalar_number(key, node["to"], q, -kInf, true, "to", bare);
+  const double step = scalar_number(key, node["step"], q, -kInf, true, "step", bare);
   if (step == 0.0) throw YamlValueError(key, "step must not be zero", node["step"].Mark());
   const double ratio = (to - from) / step;
   if (ratio < -1e-9)
@@ -480,17 +546,32 @@ std::vector<double> expand_range(const std::string& key, Quantity q, const YAML:
   for (std::size_t i = 0; i < count; ++i) {
     out[i] = from + static_cast<double>(i) * step;
     if (std::abs(out[i] - to) <= 1e-9 * std::abs(step)) out[i] = to;
+    out[i] = canonical_number(out[i]);
   }
   return out;
 }
 
-ParamValue value_from_yaml(const ParamInfo& info, const YAML::Node& node) {
+double number_from_text(const std::string& key, const std::string& text, Quantity q,
+                        BareNumbers bare) {
+  const QuantityText t = read_quantity(text, q);
+  if (t.bare && is_dimensional(q) && bare == BareNumbers::Reject && t.value != 0.0) {
+    const std::string number = trim_copy(text);
+    throw UnitError("bare number " + number + " for " + std::string(quantity_name(q)) +
+                    ": write " + with_units_hint(number, q) +
+                    ", or set units: si (--units si on the command line) to read bare numbers as " +
+                    std::string(si_unit(q)));
+  }
+  (void)key;
+  return canonical_number(t.value);
+}
+
+ParamValue value_from_yaml(const ParamInfo& info, const YAML::Node& node, BareNumbers bare) {
   const std::string& key = info.name;
   ParamValue value;
   if (info.name == "check_speeds") {
-    value = speeds_json(key, node);
+    value = speeds_json(key, node, bare);
   } else if (is_structured(info)) {
-    value = named_or_table(info, node);
+    value = named_or_table(info, node, bare);
   } else if (!node.IsScalar()) {
     throw YamlValueError(key, "expected " + std::string(quantity_name(info.quantity)) +
                                   (info.quantity == Quantity::Text ? "" : " (a number or a string with a unit)") +
@@ -500,7 +581,7 @@ ParamValue value_from_yaml(const ParamInfo& info, const YAML::Node& node) {
     value = node.Scalar();
   } else {
     try {
-      value = parse_quantity(node.Scalar(), info.quantity);
+      value = number_from_text(key, node.Scalar(), info.quantity, bare);
     } catch (const UnitError& e) {
       throw YamlValueError(key, e.what(), node.Mark());
     }
@@ -559,12 +640,9 @@ void check_parameter(const ParamInfo& info, const ParamValue& value) {
   const bool below = info.min_inclusive ? v < info.min : v <= info.min;
   const bool above = info.max_inclusive ? v > info.max : v >= info.max;
   if (below || above) {
+    // The side that was broken, with its unit: "must be > 0 m", "must be <= 20".
     std::string rule;
-    const bool has_min = info.min > -kInf, has_max = info.max < kInf;
-    if (has_min && has_max)
-      rule = "be in " + std::string(info.min_inclusive ? "[" : "(") + fmt_g(info.min) + ", " +
-             fmt_g(info.max) + (info.max_inclusive ? "]" : ")");
-    else if (has_min)
+    if (below)
       rule = std::string("be ") + (info.min_inclusive ? ">= " : "> ") + with_unit(info.min, info.quantity);
     else
       rule = std::string("be ") + (info.max_inclusive ? "<= " : "< ") + with_unit(info.max, info.quantity);
@@ -645,13 +723,28 @@ std::vector<ParamError> parameter_problems(std::string_view study, std::string_v
 
   // Relations between values, once every value is individually valid.
   auto num = [&given](const char* key) { return std::get<double>(given.find(key)->second); };
+  {
+    const double k = c.has("k") ? num("k") : 1.0;
+    if (c.has("modes") && num("modes") > kMaxModesPerSpan * k)
+      problems.emplace_back("modes", "modes must be <= " + fmt_g(kMaxModesPerSpan) + " per span (" +
+                                         fmt_g(kMaxModesPerSpan * k) + " for k = " + fmt_g(k) +
+                                         "), got " + fmt_g(num("modes")) +
+                                         ": beyond, the modal sums lose their accuracy");
+    for (const char* key : {"attachment_length", "pad_length"})
+      if (c.has(key) && c.has("span_length") && num(key) > kMaxLengthRatio * num("span_length"))
+        problems.emplace_back(key, std::string(key) + " must be <= " + fmt_g(kMaxLengthRatio) +
+                                       " span lengths, got " + with_unit(num(key), Quantity::Length) +
+                                       " for span_length " +
+                                       with_unit(num("span_length"), Quantity::Length));
+  }
   if (mask == kDesign) {
     if (c.has("camber_min") && num("camber_min") > num("camber_max"))
       problems.emplace_back("camber_min", "camber_min (" + fmt_g(num("camber_min")) +
                                               ") must not exceed camber_max (" +
                                               fmt_g(num("camber_max")) + ")");
-    const double lo = c.has("vc_min") ? num("vc_min") : 0.05;
-    const double hi = c.has("vc_max") ? num("vc_max") : 4.0;
+    auto dflt = [](const char* key) { return std::get<double>(*find_parameter(key)->default_value); };
+    const double lo = c.has("vc_min") ? num("vc_min") : dflt("vc_min");
+    const double hi = c.has("vc_max") ? num("vc_max") : dflt("vc_max");
     if (lo >= hi)
       problems.emplace_back(c.has("vc_min") ? "vc_min" : "vc_max",
                             "vc_min (" + fmt_g(lo) + ") must be below vc_max (" + fmt_g(hi) + ")");
@@ -663,43 +756,34 @@ ParamSet complete_parameters(std::string_view study, std::string_view solver, co
   const std::vector<ParamError> problems = parameter_problems(study, solver, given);
   if (!problems.empty()) throw problems.front();
   ParamSet out = given;
-  const double k = out.count("k") ? std::get<double>(out.find("k")->second) : 1.0;
-  put_default(out, "k", 1.0);
-  put_default(out, "modes", k);
-  put_default(out, "harmonics", 2.0 * k);
-  put_default(out, "xi_m", 0.0);
-  put_default(out, "K", 10.0);
-  put_default(out, "Mu", 0.0);
-  put_default(out, "Iv", 1.0);
-  put_default(out, "xi_v", 0.25);
-  put_default(out, "camber", 0.0);
-  put_default(out, "steps_per_span", 256.0);
-  put_default(out, "force_threshold", 0.15);
-  put_default(out, "max_crossings", 60.0);
-  put_default(out, "steady_tol", 1e-4);
-  const bool design = study == "design";
+  const unsigned mask = study_mask(study);
+  const bool design = mask == kDesign;
   const bool derive_span = design || out.count("height") > 0;
-  if (derive_span) {
-    put_default(out, "section", std::string("twin_i_beam"));
-    put_default(out, "E", parse_quantity("5e6 psi", Quantity::Pressure));
-    put_default(out, "density", parse_quantity("150 lb/ft^3", Quantity::Density));
-  }
-  if (design) {
-    put_default(out, "pad_length", 0.0);
-    put_default(out, "attachment_length", 0.0);
-    put_default(out, "comfort", std::string("dot-tlv-1975"));
-    put_default(out, "comfort_scale", 1.0);
-    put_default(out, "vc_min", 0.05);
-    put_default(out, "vc_max", 4.0);
-  } else {
-    if (!out.count("attachment_length")) put_default(out, "La", 0.0);
-    if (!out.count("pad_length")) put_default(out, "Lp", 0.0);
-    put_default(out, "frame", std::string("common"));
+  const double k = out.count("k") ? std::get<double>(out.find("k")->second)
+                                  : std::get<double>(*find_parameter("k")->default_value);
+  for (const ParamInfo& info : parameter_catalogue()) {
+    if ((info.studies & mask) == 0 || out.count(info.name) > 0) continue;
+    if (!info.default_unless.empty() && out.count(info.default_unless) > 0) continue;
+    bool applies = false;
+    switch (info.default_when) {
+      case DefaultWhen::Never: break;
+      case DefaultWhen::Always: applies = true; break;
+      case DefaultWhen::Design: applies = design; break;
+      case DefaultWhen::Response: applies = !design; break;
+      case DefaultWhen::DeriveSpan: applies = derive_span; break;
+    }
+    if (!applies) continue;
+    if (info.default_rule == "k")
+      out.emplace(info.name, k);
+    else if (info.default_rule == "2k")
+      out.emplace(info.name, 2.0 * k);
+    else if (info.default_value)
+      out.emplace(info.name, *info.default_value);
   }
   return out;
 }
 
-ParamValue parse_parameter_value(std::string_view key, const std::string& text) {
+ParamValue parse_parameter_value(std::string_view key, const std::string& text, BareNumbers bare) {
   const ParamInfo* info = find_parameter(key);
   if (info == nullptr) detail::lookup_for_study(key, "");  // throws with a suggestion
   YAML::Node node;
@@ -709,10 +793,126 @@ ParamValue parse_parameter_value(std::string_view key, const std::string& text) 
     throw ParamError(std::string(key), std::string(key) + ": cannot read " + quote(text) + ": " + e.msg);
   }
   try {
-    return detail::value_from_yaml(*info, node);
+    return detail::value_from_yaml(*info, node, bare);
   } catch (const detail::YamlValueError& e) {
     throw ParamError(std::string(key), e.what());
   }
+}
+
+double canonical_number(double x) {
+  if (!std::isfinite(x)) return x;
+  if (x == 0.0) return 0.0;  // -0 -> 0
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.15g", x);
+  return std::strtod(buf, nullptr);
+}
+
+std::string display_number(double x) {
+  if (x == 0.0) return "0";
+  if (std::isfinite(x) && x == std::floor(x) && std::abs(x) < 1e15) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f", x);
+    return buf;
+  }
+  return detail::format_number(x);
+}
+
+std::string ParamInfo::doc_line() const {
+  if (default_text.empty()) return description;
+  return description + " (default " + default_text + ")";
+}
+
+namespace {
+
+std::string json_str(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') { out += '\\'; out += c; }
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      out += buf;
+    } else out += c;
+  }
+  return out + "\"";
+}
+
+const char* quantity_id(Quantity q) {
+  switch (q) {
+    case Quantity::Dimensionless: return "Dimensionless";
+    case Quantity::Integer: return "Integer";
+    case Quantity::Length: return "Length";
+    case Quantity::Speed: return "Speed";
+    case Quantity::Force: return "Force";
+    case Quantity::Frequency: return "Frequency";
+    case Quantity::Pressure: return "Pressure";
+    case Quantity::Density: return "Density";
+    case Quantity::FlexuralRigidity: return "FlexuralRigidity";
+    case Quantity::MassPerLength: return "MassPerLength";
+    case Quantity::Acceleration: return "Acceleration";
+    case Quantity::SecondMoment: return "SecondMoment";
+    case Quantity::Area: return "Area";
+    case Quantity::Text: return "Text";
+  }
+  return "Text";
+}
+
+const char* when_id(DefaultWhen w) {
+  switch (w) {
+    case DefaultWhen::Never: return "never";
+    case DefaultWhen::Always: return "always";
+    case DefaultWhen::Design: return "design";
+    case DefaultWhen::Response: return "response";
+    case DefaultWhen::DeriveSpan: return "derive_span";
+  }
+  return "never";
+}
+
+}  // namespace
+
+std::string catalogue_json() {
+  std::string out = "{\"format\": 1, \"quantities\": {";
+  bool first = true;
+  for (Quantity q : {Quantity::Length, Quantity::Speed, Quantity::Force, Quantity::Frequency,
+                     Quantity::Pressure, Quantity::Density, Quantity::FlexuralRigidity,
+                     Quantity::MassPerLength, Quantity::Acceleration, Quantity::SecondMoment,
+                     Quantity::Area}) {
+    out += first ? "\n  " : ",\n  ";
+    first = false;
+    out += json_str(quantity_id(q)) + ": {\"si\": " + json_str(si_unit(q)) + ", \"units\": [";
+    const auto symbols = unit_symbols(q);
+    for (std::size_t i = 0; i < symbols.size(); ++i) out += (i ? ", " : "") + json_str(symbols[i]);
+    out += "], \"example\": " + json_str(with_units_hint("1", q)) + "}";
+  }
+  out += "},\n \"parameters\": [";
+  first = true;
+  for (const ParamInfo& p : parameter_catalogue()) {
+    out += first ? "\n  " : ",\n  ";
+    first = false;
+    const char* studies = p.studies == kResponse ? "response" : p.studies == kDesign ? "design" : "both";
+    const char* kind = p.name == "section" ? "Section" : p.name == "comfort" ? "Comfort"
+                       : p.name == "check_speeds" ? "Speeds" : quantity_id(p.quantity);
+    out += "{\"name\": " + json_str(p.name) + ", \"quantity\": " + json_str(kind) +
+           ", \"studies\": " + json_str(studies) + ", \"description\": " + json_str(p.description) +
+           ", \"doc\": " + json_str(p.doc_line());
+    auto num = [](double v) { return detail::format_number(v); };
+    out += ", \"min\": " + (p.min > -kInf ? num(p.min) : std::string("null")) +
+           ", \"min_inclusive\": " + (p.min_inclusive ? "true" : "false") +
+           ", \"max\": " + (p.max < kInf ? num(p.max) : std::string("null")) +
+           ", \"max_inclusive\": " + (p.max_inclusive ? "true" : "false");
+    out += ", \"choices\": [";
+    for (std::size_t i = 0; i < p.choices.size(); ++i) out += (i ? ", " : "") + json_str(p.choices[i]);
+    out += "], \"default_when\": " + json_str(when_id(p.default_when)) + ", \"default\": ";
+    if (p.default_value) {
+      if (const double* d = std::get_if<double>(&*p.default_value)) out += num(*d);
+      else out += json_str(std::get<std::string>(*p.default_value));
+    } else {
+      out += "null";
+    }
+    out += ", \"default_text\": " + json_str(p.default_text) + ", \"default_rule\": " +
+           json_str(p.default_rule) + ", \"default_unless\": " + json_str(p.default_unless) + "}";
+  }
+  return out + "\n ]}\n";
 }
 
 std::string canonical_text(const ParamValue& value) {

@@ -1,4 +1,4 @@
-# expect: 6:6: fixed.k: k must be in [1, 20], got 0
+# expect: 6:6: fixed.k: k must be >= 1, got 0
 # schema: reject
 guideway: 1
 name: bad-range-value
