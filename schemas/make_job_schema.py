@@ -1,89 +1,57 @@
 #!/usr/bin/env python3
 """Writes schemas/job.schema.json (JSON Schema 2020-12) for guideway job files.
 
-The parameter table below mirrors the engine's catalogue (engine/src/input/params.cpp); the unit
-spellings mirror engine/src/base/units.cpp. tests/unit/test_params.cpp checks that every catalogue key
-is in the schema, and tests/python/test_schema.py that this script reproduces the committed file.
+The parameters, their quantities, ranges, choices, defaults, doc lines and the accepted unit
+spellings all come from the engine's one catalogue (engine/src/input/params.cpp), dumped by the
+hidden command `guideway schema --json`; nothing about a parameter is written twice.
+tests/python/test_schema.py checks that this script reproduces the committed file.
 
-    /usr/bin/python3 schemas/make_job_schema.py > schemas/job.schema.json
+    /usr/bin/python3 schemas/make_job_schema.py [--binary build/release/guideway] > schemas/job.schema.json
+    /usr/bin/python3 schemas/make_job_schema.py --catalogue catalogue.json > schemas/job.schema.json
+
+The binary defaults to $GUIDEWAY_BINARY, else build/release/guideway.
 """
+import argparse
 import json
+import os
 import re
+import subprocess
 import sys
+from pathlib import Path
 
-UNITS = {
-    "Length": ["m", "mm", "cm", "km", "ft", "in", "mi"],
-    "Speed": ["m/s", "km/h", "kph", "mph", "ft/s"],
-    "Force": ["N", "kN", "MN", "lb", "lbf", "lbs", "kip"],
-    "Frequency": ["Hz"],
-    "Pressure": ["Pa", "kPa", "MPa", "GPa", "N/m^2", "N/mm^2", "psi", "ksi"],
-    "Density": ["kg/m^3", "g/cm^3", "lb/ft^3", "lbf/ft^3", "pcf", "kN/m^3", "N/m^3"],
-    "FlexuralRigidity": ["N*m^2", "kN*m^2", "MN*m^2", "lb*in^2", "lbf*in^2", "kip*in^2",
-                         "lb*ft^2", "lbf*ft^2"],
-    "MassPerLength": ["kg/m", "slug/ft", "lb/ft", "lbm/ft"],
-    "Acceleration": ["m/s^2", "g", "ft/s^2"],
-    "SecondMoment": ["m^4", "cm^4", "mm^4", "in^4", "ft^4"],
-    "Area": ["m^2", "cm^2", "mm^2", "in^2", "ft^2"],
-}
-SI = {"Length": "m", "Speed": "m/s", "Force": "N", "Frequency": "Hz", "Pressure": "Pa",
-      "Density": "kg/m^3", "FlexuralRigidity": "N m^2", "MassPerLength": "kg/m",
-      "Acceleration": "m/s^2", "SecondMoment": "m^4", "Area": "m^2"}
-EXAMPLE = {"Length": "100 ft", "Speed": "150 mph", "Force": "80000 lb", "Frequency": "2 Hz",
-           "Pressure": "5e6 psi", "Density": "150 lb/ft^3", "FlexuralRigidity": "9.66e12 lb*in^2",
-           "MassPerLength": "2.5 slug/ft", "Acceleration": "0.04 g", "SecondMoment": "1e6 in^4",
-           "Area": "2630 in^2"}
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def load_catalogue(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--binary", default=os.environ.get("GUIDEWAY_BINARY", str(ROOT / "build" / "release" / "guideway")))
+    ap.add_argument("--catalogue", help="read the catalogue JSON from this file instead of the binary")
+    args = ap.parse_args(argv)
+    if args.catalogue:
+        return json.loads(Path(args.catalogue).read_text())
+    out = subprocess.run([args.binary, "schema", "--json"], capture_output=True, text=True, check=True).stdout
+    return json.loads(out)
+
+
+CATALOGUE = None
+UNITS = SI = EXAMPLE = PARAMS = SECTION_FAMILIES = None
+
+
+def init(catalogue):
+    global CATALOGUE, UNITS, SI, EXAMPLE, PARAMS, SECTION_FAMILIES
+    CATALOGUE = catalogue
+    UNITS = {q: v["units"] for q, v in catalogue["quantities"].items()}
+    SI = {q: v["si"] for q, v in catalogue["quantities"].items()}
+    EXAMPLE = {q: v["example"] for q, v in catalogue["quantities"].items()}
+    SECTION_FAMILIES = catalogue["section_families"]
+    PARAMS = [(p["name"], p["quantity"], p["studies"], p["doc"], p["min"], p["min_inclusive"], p["max"],
+               p["max_inclusive"], p["choices"] or None, p) for p in catalogue["parameters"]]
+
 
 R, D, B = "response", "design", "both"
 INF = None
-# name, quantity, studies, description, min, min_inclusive, max, max_inclusive, choices
-PARAMS = [
-    ("k", "Integer", B, "spans per continuous unit (1 = single span); default 1", 1, True, 20, True, None),
-    ("modes", "Integer", B, "beam modes per unit; default k (one band)", 1, True, INF, True, None),
-    ("Vc", "Dimensionless", R, "crossing frequency ratio v / (l_s f*)", 0, False, INF, True, None),
-    ("La", "Dimensionless", R, "suspension separation ratio l_a / l_s; default 0", 0, True, INF, True, None),
-    ("Lp", "Dimensionless", R, "pad length ratio l_p / l_s; default 0", 0, True, INF, True, None),
-    ("xi_m", "Dimensionless", B, "span modal damping ratio, every mode; default 0", 0, True, 1, False, None),
-    ("Omega", "Dimensionless", R, "span to vehicle frequency ratio f* / f_v (optional)", 0, False, INF, True, None),
-    ("M", "Dimensionless", R, "vehicle to span mass ratio (m_v + m_u) / (rho a l_s) (optional)", 0, True, INF, True, None),
-    ("K", "Dimensionless", B, "primary to secondary stiffness ratio k_sr / k_b; default 10", 0, False, INF, True, None),
-    ("Mu", "Dimensionless", B, "unsprung to sprung mass ratio m_u / m_v; default 0", 0, True, INF, True, None),
-    ("Iv", "Dimensionless", B, "pitch inertia ratio I_v / (m_v l_a^2 / 12); default 1", 0, False, INF, True, None),
-    ("xi_v", "Dimensionless", B, "vehicle suspension damping ratio; default 0.25", 0, True, INF, True, None),
-    ("camber", "Dimensionless", B, "cosine camber amplitude at mid-span, units of y*; default 0", INF, True, INF, True, None),
-    ("harmonics", "Integer", B, "Fourier terms of the suspension deflections; default 2k", 1, True, 500, True, None),
-    ("speed", "Speed", B, "vehicle speed v", 0, False, INF, True, None),
-    ("span_length", "Length", B, "span length l_s", 0, False, INF, True, None),
-    ("weight", "Force", B, "vehicle weight W = (m_v + m_u) g", 0, False, INF, True, None),
-    ("pad_length", "Length", B, "pad length l_p (design default 0)", 0, True, INF, True, None),
-    ("attachment_length", "Length", B, "distance l_a between front and rear suspension (design default 0)", 0, True, INF, True, None),
-    ("fv", "Frequency", B, "vehicle heave natural frequency f_v", 0, False, INF, True, None),
-    ("EI", "FlexuralRigidity", R, "span flexural rigidity (with mass_per_length)", 0, False, INF, True, None),
-    ("mass_per_length", "MassPerLength", R, "span mass per length rho a (with EI)", 0, False, INF, True, None),
-    ("height", "Length", R, "span section height; EI and mass_per_length follow from section, E and density", 0, False, INF, True, None),
-    ("section", "Section", B, "section family (default twin_i_beam): a name, {table: [[height, I, area], ...]} or {family: NAME, <dimension>: <length>, ...}", None, True, None, True, ["twin_i_beam", "box", "single_i"]),
-    ("E", "Pressure", B, "elastic modulus of the span material; default 5e6 psi", 0, False, INF, True, None),
-    ("density", "Density", B, "mass density, or weight density by its unit (kN/m^3), of the span material; default 150 lb/ft^3", 0, False, INF, True, None),
-    ("comfort", "Comfort", D, "ride comfort specification (default dot-tlv-1975): a name or {table: [[frequency, rms acceleration], ...]}", None, True, None, True, ["dot-tlv-1975", "iso2631-1974-reduced-comfort"]),
-    ("comfort_scale", "Dimensionless", D, "multiplies the permissible rms levels; default 1", 0, False, INF, True, None),
-    ("camber_min", "Dimensionless", D, "lowest camber (units of y*) the design must tolerate (with camber_max)", INF, True, INF, True, None),
-    ("camber_max", "Dimensionless", D, "highest camber (units of y*) the design must tolerate (with camber_min)", INF, True, INF, True, None),
-    ("check_speeds", "Speeds", D, "lower speeds at which the design is also checked: a list, {from, to, step} or {linspace: [a, b, n]}", None, True, None, True, None),
-    ("peak_limit", "Acceleration", D, "limit on the peak body acceleration (optional)", 0, False, INF, True, None),
-    ("vc_min", "Dimensionless", D, "lower end of the Vc bracket of the design iteration; default 0.05", 0, False, INF, True, None),
-    ("vc_max", "Dimensionless", D, "upper end of the Vc bracket of the design iteration; default 4", 0, False, INF, True, None),
-    ("steps_per_span", "Integer", B, "time steps per span crossing; default 256", 16, True, 65536, True, None),
-    ("frame", "Text", R, "frame of the Fourier series: common (Appendix F) or rear; default common", None, True, None, True, ["common", "rear"]),
-    ("force_threshold", "Dimensionless", B, "force variation above which the partially coupled model is flagged; default 0.15", 0, False, INF, True, None),
-    ("max_crossings", "Integer", B, "span crossings allowed to reach the periodic steady state; default 60", 2, True, 10000, True, None),
-    ("steady_tol", "Dimensionless", B, "relative tolerance of the steady state; default 1e-4", 0, False, INF, True, None),
-]
 
-RESPONSE_OUTPUTS = ["Ym", "Mtm", "Ym_span", "af", "bf", "ar", "br", "rms_front", "rms_rear",
-                    "freq_ratio", "peak_accel_front", "peak_accel_rear", "force_variation",
-                    "peak_accel_front_g", "peak_accel_rear_g", "Yof_max", "Yor_max"]
-DESIGN_OUTPUTS = ["EI", "I", "area", "height", "f1", "Vc", "ym", "deflection_ratio", "stress",
-                  "concrete_per_length", "limiting_frequency", "limiting_harmonic",
-                  "comfort_ratio", "iterations", "converged"]
+RESPONSE_OUTPUTS = DESIGN_OUTPUTS = None  # from the binary (outputs_for)
 
 NUM = r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?"
 
@@ -105,7 +73,9 @@ def number_pattern(signed):
     return "[-+]?" + NUM if signed else r"\+?" + NUM
 
 
-def scalar_schema(quantity, lo, lo_incl, hi, hi_incl):
+def scalar_schema(quantity, lo, lo_incl, hi, hi_incl, bare_si):
+    """One value of a quantity. Dimensional quantities take a string with a unit; a bare number
+    (other than 0) only when the job says units: si (bare_si)."""
     signed = lo is None or lo < 0
     num = {"type": "integer" if quantity == "Integer" else "number"}
     if lo is not None:
@@ -117,95 +87,115 @@ def scalar_schema(quantity, lo, lo_incl, hi, hi_incl):
         text = {"type": "string", "pattern": r"^\s*" + ("[-+]?" if signed else r"\+?") + digits + r"\s*$"}
         return {"oneOf": [num, text]}
     units = "|".join(unit_regex(u) for u in UNITS[quantity])
+    if bare_si:
+        text = {"type": "string",
+                "pattern": r"^\s*" + number_pattern(signed) + r"\s*(?:" + units + r")?\s*$"}
+        return {"oneOf": [num, text]}
+    # Without units: si, a bare number is refused unless it is zero (zero in every unit).
+    zero_ok = lo is None or lo < 0 or (lo == 0 and lo_incl)
     text = {"type": "string",
-            "pattern": r"^\s*" + number_pattern(signed) + r"\s*(?:" + units + r")?\s*$"}
-    return {"oneOf": [num, text]}
-
-
-def sweep_schema(scalar_ref, quantity):
-    forms = [{"$ref": scalar_ref},
-             {"type": "array", "minItems": 1, "items": {"$ref": scalar_ref},
-              "description": "one case per element"}]
-    if quantity not in ("Text",):
-        forms.append({"$ref": "#/$defs/range"})
-        forms.append({"$ref": "#/$defs/linspace"})
+            "pattern": r"^\s*" + number_pattern(signed) + r"\s*(?:" + units + r")\s*$"}
+    forms = [text]
+    if zero_ok:
+        forms += [{"const": 0}, {"type": "string", "pattern": r"^\s*[-+]?0*\.?0*\s*$"}]
     return {"oneOf": forms}
 
 
 def build():
-    defs = {
-        "range": {
-            "type": "object", "description": "inclusive range {from, to, step} (to is kept when within 1e-9 step)",
-            "required": ["from", "to", "step"], "additionalProperties": False,
-            "properties": {"from": {"type": ["number", "string"]}, "to": {"type": ["number", "string"]},
-                           "step": {"type": ["number", "string"]}}},
-        "linspace": {
-            "type": "object", "description": "{linspace: [a, b, n]}: n evenly spaced values from a to b",
-            "required": ["linspace"], "additionalProperties": False,
-            "properties": {"linspace": {"type": "array", "minItems": 3, "maxItems": 3,
-                                        "prefixItems": [{"type": ["number", "string"]},
-                                                        {"type": ["number", "string"]},
-                                                        {"oneOf": [{"type": "integer", "minimum": 1},
-                                                                   {"type": "string", "pattern": r"^\s*[0-9]+\s*$"}]}]}}},
-    }
-    for q in UNITS:
-        defs["positive" + q] = scalar_schema(q, 0, False, None, True)
-    defs["speedList"] = {"oneOf": [{"$ref": "#/$defs/positiveSpeed"},
-                                   {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/positiveSpeed"}},
-                                   {"$ref": "#/$defs/range"}, {"$ref": "#/$defs/linspace"}]}
+    cat_params = PARAMS
+    defs = {}
 
-    def table(columns, description):
-        return {"type": "object", "required": ["table"], "additionalProperties": False,
-                "description": description,
-                "properties": {"table": {"type": "array", "minItems": 2,
-                                         "items": {"type": "array", "minItems": len(columns),
-                                                   "maxItems": len(columns),
-                                                   "prefixItems": [{"$ref": "#/$defs/positive" + c} for c in columns]}}}}
+    def mode_defs(bare_si):
+        m = "_si" if bare_si else ""
+        d = {}
+        for q in UNITS:
+            d["positive" + q + m] = scalar_schema(q, 0, False, None, True, bare_si)
+            d["any" + q + m] = scalar_schema(q, None, True, None, True, bare_si)
+        for q in ("Integer", "Dimensionless"):
+            d["any" + q + m] = scalar_schema(q, None, True, None, True, bare_si)
+        for q in list(UNITS) + ["Integer", "Dimensionless"]:
+            d["range" + q + m] = {
+                "type": "object", "description": "inclusive range {from, to, step} (to is kept when within 1e-9 step)",
+                "required": ["from", "to", "step"], "additionalProperties": False,
+                "properties": {k: {"$ref": "#/$defs/any" + q + m} for k in ("from", "to", "step")}}
+            d["linspace" + q + m] = {
+                "type": "object", "description": "{linspace: [a, b, n]}: n evenly spaced values from a to b",
+                "required": ["linspace"], "additionalProperties": False,
+                "properties": {"linspace": {"type": "array", "minItems": 3, "maxItems": 3,
+                                            "prefixItems": [{"$ref": "#/$defs/any" + q + m},
+                                                            {"$ref": "#/$defs/any" + q + m},
+                                                            {"oneOf": [{"type": "integer", "minimum": 1, "maximum": 1000000},
+                                                                       {"type": "string", "pattern": r"^\s*[0-9]+\s*$"}]}]}}}
+        d["speedList" + m] = {"oneOf": [{"$ref": "#/$defs/positiveSpeed" + m},
+                                        {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/positiveSpeed" + m}},
+                                        {"$ref": "#/$defs/rangeSpeed" + m}, {"$ref": "#/$defs/linspaceSpeed" + m}]}
 
-    fixed_props, sweep_props = {}, {}
-    for name, q, studies, desc, lo, lo_incl, hi, hi_incl, choices in PARAMS:
-        studies_txt = {"both": "response and design studies", "response": "response studies only",
-                       "design": "design studies only"}[studies]
-        unit_txt = ""
-        if q in SI:
-            unit_txt = f" [{SI[q]}; units accepted: {', '.join(UNITS[q])}; e.g. \"{EXAMPLE[q]}\"]"
-        full = f"{desc}{unit_txt} ({studies_txt})"
-        if q == "Section":
-            value = {"oneOf": [{"enum": choices},
-                               table(["Length", "SecondMoment", "Area"], "section table: rows [height, I, area], increasing height"),
-                               {"type": "object", "required": ["family"], "description": "a family with its dimensions (lengths)",
-                                "properties": {"family": {"enum": choices}},
-                                "additionalProperties": scalar_schema("Length", 0, True, None, True)}]}
-        elif q == "Comfort":
-            value = {"oneOf": [{"enum": choices},
-                               table(["Frequency", "Acceleration"], "comfort table: rows [frequency, permissible rms acceleration], increasing frequency")]}
-        elif q == "Speeds":
-            value = {"$ref": "#/$defs/speedList"}
-        elif q == "Text":
-            value = {"enum": choices}
-        else:
-            value = scalar_schema(q, lo, lo_incl, hi, hi_incl)
-        defs["value_" + name] = value
-        ref = "#/$defs/value_" + name
-        fixed_props[name] = {"description": full, "$ref": ref}
-        if q in ("Section", "Comfort", "Speeds"):
-            sweep_props[name] = {"description": full + "; swept as a list of whole values",
-                                 "anyOf": [{"$ref": ref}, {"type": "array", "minItems": 1, "items": {"$ref": ref}}]}
-        else:
-            sweep_props[name] = dict(description=full, **sweep_schema(ref, q))
-    defs["parameters"] = {"type": "object", "additionalProperties": False, "properties": fixed_props}
-    defs["sweptParameters"] = {"type": "object", "minProperties": 1, "additionalProperties": False,
-                               "properties": sweep_props}
-    block = {"type": "object", "minProperties": 1, "maxProperties": 1, "additionalProperties": False,
-             "description": "one sweep block: grid, zip or list",
-             "properties": {
-                 "grid": {"$ref": "#/$defs/sweptParameters",
-                          "description": "cartesian product of its keys, one dimension per key"},
-                 "zip": {"$ref": "#/$defs/sweptParameters",
-                         "description": "equal-length lists advanced together: one dimension zip<N>"},
-                 "list": {"type": "array", "minItems": 1,
-                          "description": "explicit cases, each a mapping with the same keys: one dimension list<N>",
-                          "items": {"allOf": [{"$ref": "#/$defs/parameters"}, {"minProperties": 1}]}}}}
+        def table(columns, description):
+            return {"type": "object", "required": ["table"], "additionalProperties": False,
+                    "description": description,
+                    "properties": {"table": {"type": "array", "minItems": 2,
+                                             "items": {"type": "array", "minItems": len(columns),
+                                                       "maxItems": len(columns),
+                                                       "prefixItems": [{"$ref": "#/$defs/positive" + c + m} for c in columns]}}}}
+
+        fixed_props, sweep_props = {}, {}
+        for name, q, studies, desc, lo, lo_incl, hi, hi_incl, choices, _ in cat_params:
+            studies_txt = {"both": "response and design studies", "response": "response studies only",
+                           "design": "design studies only"}[studies]
+            unit_txt = ""
+            if q in SI:
+                unit_txt = f" [{SI[q]}; units accepted: {', '.join(UNITS[q])}; e.g. {EXAMPLE[q]}]"
+            full = f"{desc}{unit_txt} ({studies_txt})"
+            if q == "Section":
+                families = [{"type": "object", "required": ["family"], "additionalProperties": False,
+                             "description": f"the {fam} family with some of its dimensions (lengths > 0)",
+                             "properties": dict({"family": {"const": fam}},
+                                                **{k: {"$ref": "#/$defs/positiveLength" + m} for k in dims})}
+                            for fam, dims in SECTION_FAMILIES.items()]
+                value = {"oneOf": [{"enum": choices},
+                                   table(["Length", "SecondMoment", "Area"], "section table: rows [height, I, area], increasing height")]
+                         + families}
+            elif q == "Comfort":
+                value = {"oneOf": [{"enum": choices},
+                                   table(["Frequency", "Acceleration"], "comfort table: rows [frequency, permissible rms acceleration], increasing frequency")]}
+            elif q == "Speeds":
+                value = {"$ref": "#/$defs/speedList" + m}
+            elif q == "Text":
+                value = {"enum": choices}
+            else:
+                value = scalar_schema(q, lo, lo_incl, hi, hi_incl, bare_si)
+            d["value_" + name + m] = value
+            ref = "#/$defs/value_" + name + m
+            fixed_props[name] = {"description": full, "$ref": ref}
+            if q in ("Section", "Comfort", "Speeds"):
+                sweep_props[name] = {"description": full + "; swept as a list of whole values",
+                                     "anyOf": [{"$ref": ref}, {"type": "array", "minItems": 1, "maxItems": 1000000, "items": {"$ref": ref}}]}
+            else:
+                forms = [{"$ref": ref},
+                         {"type": "array", "minItems": 1, "maxItems": 1000000, "items": {"$ref": ref},
+                          "description": "one case per element"}]
+                if q != "Text":
+                    forms += [{"$ref": "#/$defs/range" + q + m}, {"$ref": "#/$defs/linspace" + q + m}]
+                sweep_props[name] = {"description": full, "oneOf": forms}
+        d["parameters" + m] = {"type": "object", "additionalProperties": False, "properties": fixed_props}
+        d["sweptParameters" + m] = {"type": "object", "minProperties": 1, "additionalProperties": False,
+                                    "properties": sweep_props}
+        d["block" + m] = {
+            "type": "object", "minProperties": 1, "maxProperties": 1, "additionalProperties": False,
+            "description": "one sweep block: grid, zip or list",
+            "properties": {
+                "grid": {"$ref": "#/$defs/sweptParameters" + m,
+                         "description": "cartesian product of its keys, one dimension per key"},
+                "zip": {"$ref": "#/$defs/sweptParameters" + m,
+                        "description": "equal-length lists advanced together: one dimension zip<N>"},
+                "list": {"type": "array", "minItems": 1, "maxItems": 1000000,
+                         "description": "explicit cases, each a mapping with the same keys: one dimension list<N>",
+                         "items": {"allOf": [{"$ref": "#/$defs/parameters" + m}, {"minProperties": 1}]}}}}
+        return d
+
+    defs.update(mode_defs(False))
+    defs.update(mode_defs(True))
+
     outputs = lambda names: {"oneOf": [{"enum": names}, {"type": "array", "minItems": 1, "uniqueItems": True,
                                                          "items": {"enum": names}}]}
     response_only = [p[0] for p in PARAMS if p[2] == R]
@@ -218,12 +208,17 @@ def build():
             "sweep": {"items": {"properties": {"grid": not_keys, "zip": not_keys,
                                                "list": {"items": not_keys}}}}}}
 
+    def values(m):
+        return {"properties": {"fixed": {"$ref": "#/$defs/parameters" + m},
+                               "sweep": {"items": {"$ref": "#/$defs/block" + m}}}}
+
     schema = {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "$id": "https://guideway.invalid/schemas/job.schema.json",
         "title": "guideway job file (format 1)",
         "description": "A parameter study for the guideway engine: fixed parameters and sweep blocks "
-                       "(see docs/job-files.md). Dimensional values are numbers in SI or strings with units.",
+                       "(see docs/job-files.md). Dimensional values are strings with units; bare numbers "
+                       "(SI) only with units: si.",
         "type": "object",
         "required": ["guideway", "name"],
         "additionalProperties": False,
@@ -231,17 +226,21 @@ def build():
             "guideway": {"const": 1, "description": "format version, required: 1"},
             "name": {"type": "string", "pattern": r"^[A-Za-z0-9_.-]+$",
                      "description": "names the default output results/<name>.h5 (letters, digits, _ . -)"},
-            "description": {"type": "string", "pattern": r"^[^\n]*$", "description": "one line shown by plan"},
+            "description": {"type": "string", "pattern": r"^[^\n\u0000]*$", "description": "one line shown by plan"},
             "study": {"enum": ["response", "design"], "default": "response",
                       "description": "response: simulate a vehicle over a guideway; design: size spans to a comfort specification"},
             "solver": {"enum": ["partial", "coupled", "auto"], "default": "partial",
                        "description": "partial: constant-force model (seed 3.2); coupled: fully coupled (seed ch. 2); auto: coupled where the force variation is large"},
-            "fixed": {"$ref": "#/$defs/parameters", "description": "parameters held constant (one value each)"},
-            "sweep": {"type": "array", "minItems": 1, "items": block,
+            "units": {"enum": ["si", "us"],
+                      "description": "si: bare numbers for dimensional keys are SI, and values are shown in SI; us: values shown in US customary units (bare numbers stay an error)"},
+            "fixed": {"type": ["object", "null"], "description": "parameters held constant (one value each)"},
+            "sweep": {"type": "array", "minItems": 1,
                       "description": "blocks combined as a cartesian product, first block slowest"},
             "outputs": {"description": "outputs to keep (default all of the study); 'histories' adds time histories"},
         },
         "allOf": [
+            {"if": {"properties": {"units": {"const": "si"}}, "required": ["units"]},
+             "then": values("_si"), "else": values("")},
             {"if": {"properties": {"study": {"const": "design"}}, "required": ["study"]},
              "then": {"properties": dict(study_keys_forbidden(response_only)["properties"],
                                          outputs=outputs(DESIGN_OUTPUTS + ["histories"]))},
@@ -253,6 +252,15 @@ def build():
     return schema
 
 
-if __name__ == "__main__":
+def main(argv=None):
+    global RESPONSE_OUTPUTS, DESIGN_OUTPUTS
+    dump = load_catalogue(argv)
+    init(dump["catalogue"])
+    RESPONSE_OUTPUTS = dump["outputs"]["response"]
+    DESIGN_OUTPUTS = dump["outputs"]["design"]
     json.dump(build(), sys.stdout, indent=2, ensure_ascii=False)
     sys.stdout.write("\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "guideway/errors.h"
 #include "guideway/params.h"
+#include "guideway/study.h"
 
 namespace guideway::cli {
 
@@ -67,7 +68,19 @@ CLI::App* add_schema_command(CLI::App& app, Action& action) {
   auto json = std::make_shared<bool>(false);
   sub->add_flag("--json", *json, "print the catalogue as one JSON object")->required();
   action = [] {
-    std::cout << catalogue_json();
+    // {"catalogue": <params.h catalogue_json>, "outputs": {"response": [...], "design": [...]}}
+    std::cout << "{\"catalogue\": " << catalogue_json() << ", \"outputs\": {";
+    const char* studies[] = {"response", "design"};
+    for (int s = 0; s < 2; ++s) {
+      std::cout << (s ? ", " : "") << "\"" << studies[s] << "\": [";
+      bool first = true;
+      for (const OutputInfo& o : outputs_for(studies[s])) {
+        std::cout << (first ? "" : ", ") << "\"" << o.name << "\"";
+        first = false;
+      }
+      std::cout << "]";
+    }
+    std::cout << "}}\n";
     return kExitOk;
   };
   return sub;

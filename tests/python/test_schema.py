@@ -60,7 +60,9 @@ def test_there_are_examples():
 
 
 def test_schema_is_generated_from_the_script():
-    out = subprocess.run([sys.executable, str(ROOT / "schemas" / "make_job_schema.py")],
+    # The script builds the schema from the engine's catalogue (`guideway schema --json`).
+    need_binary()
+    out = subprocess.run([sys.executable, str(ROOT / "schemas" / "make_job_schema.py"), "--binary", str(BINARY)],
                          capture_output=True, text=True, check=True).stdout
     assert json.loads(out) == json.loads(SCHEMA_PATH.read_text()), \
         "schemas/job.schema.json is stale: rerun schemas/make_job_schema.py"

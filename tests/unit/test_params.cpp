@@ -217,8 +217,8 @@ TEST(Params, ParseValuesLikeAJobFile) {
                 "section", "{table: [[1 m, 1 in^4, 1 in^2], [2 m, 0.1 m^4, 0.5 m^2]]}")),
             "{\"table\":[[1,4.162314256e-07,0.00064516],[2,0.1,0.5]]}");
   EXPECT_EQ(std::get<std::string>(
-                parse_parameter_value("section", "{family: box, web: 10 in, flange: 0.3 m}")),
-            "{\"family\":\"box\",\"flange\":0.3,\"web\":0.254}");
+                parse_parameter_value("section", "{family: box, web_thickness: 10 in, width: 3 m}")),
+            "{\"family\":\"box\",\"web_thickness\":0.254,\"width\":3}");
 }
 
 TEST(Params, ParseValueErrorsNameTheKey) {
@@ -273,4 +273,213 @@ TEST(Params, SchemaListsEveryParameter) {
   text << in.rdbuf();
   for (const auto& p : parameter_catalogue())
     EXPECT_NE(text.str().find("\"" + p.name + "\": {"), std::string::npos) << p.name;
+}
+
+// ---- the catalogue is the one source of defaults and rules (whole-guideway issue 10, 1a) ------
+
+#include "guideway/constant_force.h"
+#include "guideway/coupled.h"
+#include "guideway/design.h"
+#include "guideway/vehicle.h"
+
+namespace {
+
+double catalogue_default(const char* key) {
+  const ParamInfo* p = find_parameter(key);
+  EXPECT_NE(p, nullptr) << key;
+  EXPECT_TRUE(p != nullptr && p->default_value.has_value()) << key << " has no default";
+  return std::get<double>(*p->default_value);
+}
+
+}  // namespace
+
+// The physics structs' defaults (constant_force.h, coupled.h, design.h, vehicle.h) are those of
+// the catalogue, so a problem built in code and a case from a job file mean the same thing.
+TEST(Catalogue, PhysicsStructDefaultsAreTheCatalogues) {
+  const PartialProblem pp;
+  EXPECT_EQ(pp.k, catalogue_default("k"));
+  EXPECT_EQ(pp.La, catalogue_default("La"));
+  EXPECT_EQ(pp.Lp, catalogue_default("Lp"));
+  EXPECT_EQ(pp.xi_m, catalogue_default("xi_m"));
+  EXPECT_EQ(pp.camber, catalogue_default("camber"));
+  EXPECT_EQ(pp.steps_per_span, catalogue_default("steps_per_span"));
+  EXPECT_EQ(pp.frame == FourierFrame::Common ? "common" : "rear",
+            std::get<std::string>(*find_parameter("frame")->default_value));
+  // modes = 0 and harmonics = 0 mean the catalogue's rules "k" and "2k".
+  EXPECT_EQ(pp.modes, 0);
+  EXPECT_EQ(find_parameter("modes")->default_rule, "k");
+  EXPECT_EQ(pp.harmonics, 0);
+  EXPECT_EQ(find_parameter("harmonics")->default_rule, "2k");
+  const VehicleParams v;
+  EXPECT_EQ(v.K, catalogue_default("K"));
+  EXPECT_EQ(v.Mu, catalogue_default("Mu"));
+  EXPECT_EQ(v.Iv, catalogue_default("Iv"));
+  EXPECT_EQ(v.xi_v, catalogue_default("xi_v"));
+  const CoupledProblem cp;
+  EXPECT_EQ(cp.k, catalogue_default("k"));
+  EXPECT_EQ(cp.La, catalogue_default("La"));
+  EXPECT_EQ(cp.Lp, catalogue_default("Lp"));
+  EXPECT_EQ(cp.xi_m, catalogue_default("xi_m"));
+  EXPECT_EQ(cp.camber, catalogue_default("camber"));
+  EXPECT_EQ(cp.steps_per_span, catalogue_default("steps_per_span"));
+  EXPECT_EQ(cp.steady_tol, catalogue_default("steady_tol"));
+  EXPECT_EQ(cp.max_crossings, catalogue_default("max_crossings"));
+  const DesignProblem dp;
+  EXPECT_EQ(dp.k, catalogue_default("k"));
+  EXPECT_EQ(dp.xi_m, catalogue_default("xi_m"));
+  EXPECT_EQ(dp.camber, catalogue_default("camber"));
+  EXPECT_EQ(dp.pad_length, catalogue_default("pad_length"));
+  EXPECT_EQ(dp.attachment_length, catalogue_default("attachment_length"));
+  EXPECT_EQ(dp.vc_min, catalogue_default("vc_min"));
+  EXPECT_EQ(dp.vc_max, catalogue_default("vc_max"));
+  EXPECT_EQ(dp.steps_per_span, catalogue_default("steps_per_span"));
+}
+
+// Default problems are valid, and so is every value the catalogue admits at its bounds: the
+// physics' own checks never refuse what the catalogue lets through.
+TEST(Catalogue, DefaultProblemsAreValidAndCatalogueBoundsPassThePhysics) {
+  PartialProblem pp;
+  EXPECT_NO_THROW(pp.validate());
+  CoupledProblem cp;
+  cp.Omega = 1.0;
+  cp.M = 0.1;
+  EXPECT_NO_THROW(cp.validate());
+  pp.steps_per_span = cp.steps_per_span = static_cast<int>(find_parameter("steps_per_span")->min);
+  pp.xi_m = cp.xi_m = 0.999;  // catalogue: [0, 1)
+  pp.camber = cp.camber = find_parameter("camber")->min;
+  pp.harmonics = cp.harmonics = static_cast<int>(find_parameter("harmonics")->min);
+  cp.max_crossings = static_cast<int>(find_parameter("max_crossings")->min);
+  EXPECT_NO_THROW(pp.validate());
+  EXPECT_NO_THROW(cp.validate());
+}
+
+// Every default obeys its own rule, and every documented line shows the default.
+TEST(Catalogue, DefaultsObeyTheirRulesAndAreDocumented) {
+  for (const ParamInfo& p : parameter_catalogue()) {
+    if (p.default_value) {
+      EXPECT_NO_THROW(check_parameter(p, *p.default_value)) << p.name;
+      EXPECT_NE(p.doc_line().find("(default " + p.default_text + ")"), std::string::npos) << p.name;
+    }
+    if (p.default_when == DefaultWhen::Never) EXPECT_FALSE(p.default_value.has_value()) << p.name;
+    EXPECT_EQ(p.description.find("default 0.05"), std::string::npos) << "default text duplicated in " << p.name;
+  }
+  // complete_parameters fills exactly the catalogue's defaults (contract.md "Parameter names").
+  const ParamSet r = complete_parameters("response", "partial", set({{"Vc", 1.0}}));
+  for (const ParamInfo& p : parameter_catalogue())
+    if (p.default_value && (p.studies & kResponse) &&
+        (p.default_when == DefaultWhen::Always || p.default_when == DefaultWhen::Response))
+      EXPECT_EQ(canonical_text(r.at(p.name)), canonical_text(*p.default_value)) << p.name;
+  const ParamSet d = complete_parameters(
+      "design", "partial",
+      set({{"weight", 355857.7}, {"speed", 67.056}, {"span_length", 30.48}, {"fv", 2.0}}));
+  for (const ParamInfo& p : parameter_catalogue())
+    if (p.default_value && (p.studies & kDesign) && p.default_when != DefaultWhen::Response)
+      EXPECT_EQ(canonical_text(d.at(p.name)), canonical_text(*p.default_value)) << p.name;
+}
+
+// Messages print whole numbers as integers (issue 10: "k must be >= 1, got 0.000000").
+TEST(Catalogue, MessagesPrintIntegersAsIntegers) {
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"k", 0.0}})), "k: k must be >= 1, got 0");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"steps_per_span", 100000.0}})),
+            "steps_per_span: steps_per_span must be <= 65536, got 100000");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"max_crossings", 1.0}})),
+            "max_crossings: max_crossings must be >= 2, got 1");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"k", 2.0}, {"modes", 1000.0}})),
+            "modes: modes must be <= 50 per span (100 for k = 2), got 1000: beyond, the modal sums "
+            "lose their accuracy");
+  EXPECT_EQ(display_number(1e6), "1000000");
+  EXPECT_EQ(display_number(0.05), "0.05");
+  EXPECT_EQ(display_number(-0.0), "0");
+}
+
+// Physical bounds where the numerics stop being valid (hardening issue 12, item 4): each of the
+// review's probes is refused before any case runs, naming the key.
+TEST(Catalogue, PhysicalBoundsRefuseWhatTheNumericsCannotDo) {
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"modes", 40000.0}})),
+            "modes: modes must be <= 1000, got 40000");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"La", 1e12}})),
+            "La: La must be <= 20, got 1000000000000");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"Lp", 1e6}})),
+            "Lp: Lp must be <= 20, got 1000000");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"camber", 1e300}})),
+            "camber: camber must be <= 1000, got 1e+300");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"camber", -1e300}})),
+            "camber: camber must be >= -1000, got -1e+300");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1e9}})), "Vc: Vc must be <= 100, got 1000000000");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"span_length", 30.0},
+                                           {"attachment_length", 1e6}})),
+            "attachment_length: attachment_length must be <= 20 span lengths, got 1000000 m for "
+            "span_length 30 m");
+}
+
+// Canonical numbers: 15 significant digits, the digits case ids hash.
+TEST(Catalogue, CanonicalNumbers) {
+  EXPECT_EQ(canonical_number(0.07500000000000001), 0.075);
+  EXPECT_EQ(canonical_number(1.5000000000000002), 1.5);
+  EXPECT_EQ(canonical_number(0.1 + 0.2), 0.3);
+  EXPECT_EQ(canonical_number(30.48), 30.48);
+  EXPECT_EQ(canonical_number(-0.0), 0.0);
+  EXPECT_FALSE(std::signbit(canonical_number(-0.0)));
+  EXPECT_EQ(canonical_number(canonical_number(2402.7696)), canonical_number(2402.7696));
+}
+
+// The bare-number rule (usability issue 11, item 1): a dimensional key needs a unit, unless SI is
+// asked for; the message names the quantity and shows how to write it.
+TEST(Catalogue, BareDimensionalNumbersAreRefusedUnlessSI) {
+  auto message = [](std::string_view key, const std::string& text) {
+    try {
+      parse_parameter_value(key, text);
+    } catch (const ParamError& e) {
+      return e.key() + ": " + e.what();
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(message("weight", "60000"),
+            "weight: bare number 60000 for a force: write \"60000 lb\" or \"60000 N\", or set "
+            "units: si (--units si on the command line) to read bare numbers as N");
+  EXPECT_EQ(message("span_length", "100"),
+            "span_length: bare number 100 for a length: write \"100 ft\" or \"100 m\", or set "
+            "units: si (--units si on the command line) to read bare numbers as m");
+  EXPECT_NE(message("fv", "2").find("write \"2 Hz\""), std::string::npos);
+  EXPECT_NE(message("E", "3e10").find("bare number 3e10 for a pressure"), std::string::npos);
+  EXPECT_NE(message("check_speeds", "[90 mph, 100]").find("bare number 100 for a speed"),
+            std::string::npos);
+  EXPECT_NE(message("comfort", "{table: [[1, 0.04 g], [2 Hz, 0.04 g]]}").find("bare number 1 for a frequency"),
+            std::string::npos);
+  EXPECT_NE(message("section", "{family: box, width: 3}").find("bare number 3 for a length"),
+            std::string::npos);
+  EXPECT_NE(message("check_speeds", "{from: 10, to: 20 mph, step: 5 mph}").find("bare number 10"),
+            std::string::npos);
+  // Zero is zero in every unit; nondimensional keys stay bare.
+  EXPECT_EQ(std::get<double>(parse_parameter_value("pad_length", "0")), 0.0);
+  EXPECT_EQ(std::get<double>(parse_parameter_value("Vc", "0.66")), 0.66);
+  // SI asked for: the bare number is SI.
+  EXPECT_EQ(std::get<double>(parse_parameter_value("weight", "60000", BareNumbers::SI)), 60000.0);
+  EXPECT_EQ(std::get<double>(parse_parameter_value("span_length", "100ft")), 30.48);
+}
+
+// Structured values are checked key by key (usability issue 11, item 2): section families take
+// the dimensions of section.cpp only.
+TEST(Catalogue, SectionFamiliesTakeTheirOwnDimensions) {
+  auto message = [](const std::string& text) {
+    try {
+      parse_parameter_value("section", text);
+    } catch (const ParamError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(message("{family: box, web: 10 in}"),
+            "unknown dimension \"web\" of section family box; expected width, flange_width, "
+            "flange_thickness, web_thickness or max_height");
+  EXPECT_EQ(message("{family: twin_i_beam, width: 3 m}"),
+            "unknown dimension \"width\" of section family twin_i_beam; expected max_height");
+  EXPECT_EQ(message("{family: single_i, web_thicknes: 1 in}"),
+            "unknown dimension \"web_thicknes\" of section family single_i; expected width, "
+            "flange_width, flange_thickness, web_thickness or max_height (did you mean "
+            "\"web_thickness\"?)");
+  EXPECT_EQ(message("{family: box, width: 0 m}"), "section width must be > 0 m, got \"0 m\"");
+  EXPECT_EQ(message("{family: box, width: 3 m, flange_width: 3 m}"),
+            "give width or flange_width (the same dimension), not both");
+  EXPECT_EQ(message("{family: box, width: 3 m, web_thickness: 10 in, max_height: 6 m}"), "(no error)");
 }

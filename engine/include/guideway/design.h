@@ -62,8 +62,8 @@ struct DesignProblem {
   std::vector<double> check_speeds;              // m/s, lower-speed check (seed Fig. 4.4)
   // Root finding on Vc.
   double vc_initial = 0.5;
-  double vc_min = 0.02;
-  double vc_max = 5.0;
+  double vc_min = 0.05;  // = the catalogue default (params.cpp; test_params checks)
+  double vc_max = 4.0;   // = the catalogue default
   double vc_tolerance = 1e-12;  // relative
   int max_iterations = 80;      // evaluations of g(Vc), scan included
   int steps_per_span = 256;     // solver resolution

@@ -58,6 +58,15 @@ ParamInfo with_rule(ParamInfo p, std::string rule) {
 }
 
 const std::vector<std::string> kSectionNames{"twin_i_beam", "box", "single_i"};
+
+// Dimensions each section family takes (engine/src/physics/section.cpp section_from_yaml;
+// docs/design.md "Section families"), all lengths > 0.
+const std::vector<std::string>& section_dimensions(const std::string& family) {
+  static const std::vector<std::string> twin{"max_height"};
+  static const std::vector<std::string> other{"width", "flange_width", "flange_thickness",
+                                              "web_thickness", "max_height"};
+  return family == "twin_i_beam" ? twin : other;
+}
 const std::vector<std::string> kComfortNames{"dot-tlv-1975", "iso2631-1974-reduced-comfort"};
 
 // Bounds where the numerics stop being valid (hardening issue 12, item 4). Beyond them a case
@@ -394,16 +403,21 @@ std::string named_or_table(const ParamInfo& info, const YAML::Node& node, BareNu
       std::find(info.choices.begin(), info.choices.end(), family.Scalar()) == info.choices.end())
     throw YamlValueError(key, "family must be " + list_names(info.choices), family.Mark());
   std::map<std::string, double> dims;
+  const std::vector<std::string>& allowed = section_dimensions(family.Scalar());
   for (const auto& kv : node) {
     const std::string& name = kv.first.Scalar();
     if (name == "family") continue;
-    if (name.empty() || !std::all_of(name.begin(), name.end(), [](char ch) {
-          return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
-        }))
-      throw YamlValueError(key, "section dimension names are letters, digits and _, got " +
-                                    quote(name),
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      std::string message = "unknown dimension " + quote(name) + " of section family " +
+                            family.Scalar() + "; expected " + list_names(allowed);
+      const std::string guess = detail::closest_match(name, allowed);
+      if (!guess.empty()) message += " (did you mean " + quote(guess) + "?)";
+      throw YamlValueError(key, message, kv.first.Mark());
+    }
+    if (name == "width" && node["flange_width"])
+      throw YamlValueError(key, "give width or flange_width (the same dimension), not both",
                            kv.first.Mark());
-    dims[name] = scalar_number(key, kv.second, Quantity::Length, 0, true, "section " + name, bare);
+    dims[name] = scalar_number(key, kv.second, Quantity::Length, 0, false, "section " + name, bare);
   }
   std::string out = "{\"family\":\"" + family.Scalar() + "\"";
   for (const auto& [name, v] : dims) out += ",\"" + name + "\":" + detail::format_number(v);
@@ -883,6 +897,13 @@ std::string catalogue_json() {
     const auto symbols = unit_symbols(q);
     for (std::size_t i = 0; i < symbols.size(); ++i) out += (i ? ", " : "") + json_str(symbols[i]);
     out += "], \"example\": " + json_str(with_units_hint("1", q)) + "}";
+  }
+  out += "},\n \"section_families\": {";
+  for (std::size_t f = 0; f < kSectionNames.size(); ++f) {
+    out += (f ? ", " : "") + json_str(kSectionNames[f]) + ": [";
+    const auto& dims = section_dimensions(kSectionNames[f]);
+    for (std::size_t i = 0; i < dims.size(); ++i) out += (i ? ", " : "") + json_str(dims[i]);
+    out += "]";
   }
   out += "},\n \"parameters\": [";
   first = true;
