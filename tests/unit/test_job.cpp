@@ -281,3 +281,234 @@ TEST(Job, ExampleFiles) {
   EXPECT_GE(good, 3);
   EXPECT_GE(bad, 8);
 }
+
+// ---- hostile inputs (hardening issue 12; usability issue 11) ----------------------------------
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+
+namespace {
+
+std::string first_of(const std::string& yaml, const JobLimits& limits = {}) {
+  try {
+    parse_job(yaml, "job.yaml", limits);
+  } catch (const JobError& e) {
+    return e.diagnostics().front().to_string();
+  }
+  return "(valid)";
+}
+
+}  // namespace
+
+// Units (issue 11, item 1): bare dimensional numbers are refused wherever they appear, with the
+// key and how to write them; `units: si` reads them as SI; nondimensional keys stay bare.
+TEST(HostileJob, BareDimensionalNumbers) {
+  EXPECT_EQ(first_of(kHead + "study: design\nfixed:\n  weight: 60000\n  speed: 150 mph\n"
+                     "  span_length: 100 ft\n  fv: 2 Hz\n"),
+            "job.yaml:5:11: fixed.weight: bare number 60000 for a force: write \"60000 lb\" or "
+            "\"60000 N\", or set units: si (--units si on the command line) to read bare numbers as N");
+  EXPECT_EQ(first_of(kHead + "fixed: {Vc: 1}\nsweep:\n  - grid:\n      span_length: [30 m, 40]\n"),
+            "job.yaml:6:27: sweep[0].grid.span_length: bare number 40 for a length: write \"40 ft\" "
+            "or \"40 m\", or set units: si (--units si on the command line) to read bare numbers as m");
+  EXPECT_NE(first_of(kHead + "fixed: {Vc: 1, span_length: 30 m}\nsweep:\n  - grid:\n"
+                     "      pad_length: {from: 1, to: 3 m, step: 1 m}\n")
+                .find("bare number 1 for a length"),
+            std::string::npos);
+  EXPECT_NE(first_of(kHead + "fixed: {Vc: 1, span_length: 30 m}\nsweep:\n  - list:\n"
+                     "      - {pad_length: 1 m}\n      - {pad_length: 2}\n")
+                .find("sweep[0].list[1].pad_length: bare number 2"),
+            std::string::npos);
+  EXPECT_NE(first_of(kHead + "study: design\nfixed:\n  weight: 60000 lb\n  speed: 150 mph\n"
+                     "  span_length: 100 ft\n  fv: 2 Hz\n  comfort: {table: [[1 Hz, 0.4], [2 Hz, 0.04 g]]}\n")
+                .find("bare number 0.4 for an acceleration"),
+            std::string::npos);
+  // units: si, once, makes the same job valid and the numbers SI.
+  const Job si = parse_job(kHead + "units: si\nstudy: design\nfixed:\n  weight: 60000\n"
+                           "  speed: 67.056\n  span_length: 30.48\n  fv: 2\n", "si.yaml");
+  EXPECT_EQ(si.units, "si");
+  EXPECT_EQ(std::get<double>(si.fixed.at("weight")), 60000.0);
+  const Job us = parse_job(kHead + "units: us\nfixed: {Vc: 1, span_length: 100 ft}\n", "us.yaml");
+  EXPECT_EQ(us.units, "us");
+  EXPECT_EQ(std::get<double>(us.fixed.at("span_length")), 30.48);
+  EXPECT_NE(first_of(kHead + "units: us\nfixed: {Vc: 1, span_length: 100}\n").find("bare number 100"),
+            std::string::npos);
+  EXPECT_EQ(first_of(kHead + "units: imperial\nfixed: {Vc: 1}\n"),
+            "job.yaml:3:8: units: expected si (bare numbers are SI; output in SI) or us (output in "
+            "US customary units), got \"imperial\"");
+  // The command line's --units si does what units: si does.
+  EXPECT_EQ(std::get<double>(parse_job(kHead + "fixed: {Vc: 1, span_length: 30}\n", "cli.yaml", {},
+                                       BareNumbers::SI)
+                                 .fixed.at("span_length")),
+            30.0);
+}
+
+// Messages (issue 12, item 9): non-finite numbers name the key and say so.
+TEST(HostileJob, NonFiniteNumbersAreNamed) {
+  for (const char* v : {".nan", ".NaN", "-.inf", ".inf", "1e400", "-1e999", "nan"}) {
+    const std::string d = first_of(kHead + "fixed: {Vc: " + std::string(v) + "}\n");
+    EXPECT_NE(d.find("fixed.Vc: "), std::string::npos) << v << ": " << d;
+    EXPECT_NE(d.find("not a finite number"), std::string::npos) << v << ": " << d;
+  }
+  EXPECT_NE(first_of(kHead + "fixed: {Vc: 1, span_length: 1e400 m}\n").find("not a finite number"),
+            std::string::npos);
+  EXPECT_NE(first_of(kHead + "fixed: {Vc: 1e-400}\n").find("too small to represent"), std::string::npos);
+}
+
+// Bytes and documents (issue 12, item 9): NUL, non-UTF-8 and a second document are refused with
+// their line:column.
+TEST(HostileJob, BytesAndDocuments) {
+  EXPECT_EQ(first_of(kHead + "description: ab" + std::string(1, '\0') + "cd\nfixed: {Vc: 1}\n"),
+            "job.yaml:3:16: NUL byte in the job file: a job file is UTF-8 text");
+  EXPECT_EQ(first_of(kHead + "description: caf\xe9\nfixed: {Vc: 1}\n"),
+            "job.yaml:3:17: byte 0xE9 is not UTF-8: a job file is UTF-8 text");
+  EXPECT_EQ(first_of(kHead + "fixed: {Vc: 1}\n# \xc0\x80 overlong\n"),
+            "job.yaml:4:3: byte 0xC0 is not UTF-8: a job file is UTF-8 text");
+  EXPECT_EQ(first_of(kHead + "fixed: {Vc: 1}\n# \xed\xa0\x80 surrogate\n"),
+            "job.yaml:4:3: byte 0xED is not UTF-8: a job file is UTF-8 text");
+  EXPECT_EQ(first_of(kHead + "fixed: {Vc: 1}\n# cut \xe2\x82"),
+            "job.yaml:4:7: byte 0xE2 is not UTF-8: a job file is UTF-8 text");
+  EXPECT_EQ(first_of(kHead + "description: caf\xc3\xa9 \xe2\x80\x94 ok\nfixed: {Vc: 1}\n"), "(valid)");
+  EXPECT_EQ(first_of(kHead + "fixed: {Vc: 1}\n---\nguideway: 1\nname: u\n"),
+            "job.yaml:4:1: a second YAML document: a job file holds one document (remove the --- "
+            "line and what follows, or split the file)");
+  EXPECT_EQ(first_of("---\n" + kHead + "fixed: {Vc: 1}\n...\n"), "(valid)");
+}
+
+// Alias bombs (issue 12, item 4) are refused before expansion, fast.
+TEST(HostileJob, AliasBombIsRefusedFast) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 9; ++i) {
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int j = 0; j < 9; ++j) bomb += (j ? ", *a" : "*a") + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_NE(first_of(kHead + bomb + "fixed: {Vc: 1}\nsweep:\n  - grid:\n      Vc: *a9\n")
+                .find("would expand to more than 2000000 nodes"),
+            std::string::npos);
+  EXPECT_NE(first_of(bomb + kHead).find("would expand to more than"), std::string::npos);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  // Ordinary anchors still work.
+  EXPECT_EQ(first_of(kHead + "fixed: {Vc: 1}\nsweep:\n  - grid:\n      k: &ks [1, 2]\n"
+                     "  - zip:\n      harmonics: *ks\n      modes: [3, 4]\n"),
+            "(valid)");
+}
+
+// Work bounds (issue 12, item 4): case counts with overflow checks, --max-cases, --max-memory.
+TEST(HostileJob, CaseCountsAreBounded) {
+  std::string grid = kHead + "sweep:\n  - grid:\n";
+  for (const char* key : {"Vc", "La", "Lp", "camber", "xi_v"})
+    grid += std::string("      ") + key + ": {linspace: [0.01, 1, 65536]}\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(first_of(grid),
+            "job.yaml:4:3: sweep: the sweep gives about 2^80 cases (65536 x 65536 x 65536 x 65536 x "
+            "65536): more than 2^64; at most 10000000 (--max-cases raises the limit)");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_EQ(first_of(kHead + "sweep:\n  - grid:\n      Vc: {linspace: [0.01, 1, 10000]}\n"
+                     "      La: {linspace: [0, 1, 10000]}\n"),
+            "job.yaml:4:3: sweep: the sweep gives 100000000 cases (10000 x 10000); at most "
+            "10000000 (--max-cases raises the limit)");
+  JobLimits few;
+  few.max_cases = 10;
+  EXPECT_EQ(first_of(kHead + "sweep:\n  - grid:\n      Vc: {from: 0.1, to: 1.1, step: 0.1}\n", few),
+            "job.yaml:4:3: sweep: the sweep gives 11 cases (11); at most 10 (--max-cases raises the limit)");
+  // Histories: 1000 cases of k = 20, 65536 steps, La = 20 are ~ 3.6e11 bytes.
+  const std::string big = kHead + "fixed: {k: 20, steps_per_span: 65536, La: 20}\noutputs: [Ym, histories]\n"
+                                  "sweep:\n  - grid:\n      Vc: {linspace: [0.1, 2, 1000]}\n";
+  const std::string d = first_of(big);
+  EXPECT_EQ(d.rfind("job.yaml:6:3: sweep: the job would need about ", 0), 0u) << d;
+  EXPECT_NE(d.find("histories included); at most 16 GB (--max-memory raises the limit)"),
+            std::string::npos) << d;
+  JobLimits roomy;
+  roomy.max_memory = 1e15;
+  EXPECT_EQ(first_of(big, roomy), "(valid)");
+  // Explicit lists are capped like ranges, before the tree is built.
+  std::string list = kHead + "sweep:\n  - grid:\n      Vc: [";
+  for (int i = 0; i < 1000001; ++i) list += i ? ",1" : "1";
+  list += "]\n";
+  const auto t1 = std::chrono::steady_clock::now();
+  EXPECT_EQ(first_of(list),
+            "job.yaml:5:11: a list of more than 1000000 entries; lists are capped at 1000000 "
+            "values, as ranges are");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 8.0);
+}
+
+// Canonical values once (issue 12, item 5; issue 11, item 5): the swept number is the canonical
+// one, the one hashed, run and stored; duplicate values are refused.
+TEST(HostileJob, CanonicalValuesAndDuplicates) {
+  const Job a = parse_job(kHead + "sweep:\n  - grid:\n      Vc: {from: 0.05, to: 1.5, step: 0.025}\n", "a");
+  for (const auto& v : a.dims[0].values[0]) {
+    const double x = std::get<double>(v);
+    EXPECT_EQ(x, canonical_number(x));
+  }
+  EXPECT_EQ(std::get<double>(a.dims[0].values[0][1]), 0.075);  // not 0.07500000000000001
+  EXPECT_EQ(std::get<double>(a.dims[0].values[0].back()), 1.5);
+  // A range end spelled two ways: the same ids and bit-identical values.
+  const Job b = parse_job(kHead + "sweep:\n  - grid:\n      Vc: {from: 0.05, to: 1.5000000000000002, step: 0.025}\n", "b");
+  const Job c = parse_job(kHead + "sweep:\n  - grid:\n      Vc: {linspace: [0.05, 1.5, 59]}\n", "c");
+  ASSERT_EQ(a.case_count(), b.case_count());
+  ASSERT_EQ(a.case_count(), c.case_count());
+  for (std::size_t i = 0; i < a.case_count(); ++i) {
+    EXPECT_EQ(a.case_id(i), b.case_id(i)) << i;
+    EXPECT_EQ(a.case_id(i), c.case_id(i)) << i;
+    EXPECT_EQ(std::get<double>(a.dims[0].values[0][i]), std::get<double>(c.dims[0].values[0][i])) << i;
+  }
+  // Units spelled differently give the same canonical double.
+  const Job ft = parse_job(kHead + "fixed: {Vc: 1, span_length: 100 ft}\n", "ft");
+  const Job m = parse_job(kHead + "fixed: {Vc: 1, span_length: 30.48 m}\n", "m");
+  EXPECT_EQ(std::get<double>(ft.fixed.at("span_length")), std::get<double>(m.fixed.at("span_length")));
+  // Duplicates: by canonical value, in grids, zips and lists.
+  EXPECT_EQ(first_of(kHead + "sweep:\n  - grid:\n      Vc: [0.5, 1, 0.5]\n"),
+            "job.yaml:5:11: sweep[0].grid.Vc: value Vc = 0.5 is given twice (positions 0 and 2, "
+            "counting from 0); give each value once");
+  EXPECT_NE(first_of(kHead + "fixed: {Vc: 1}\nsweep:\n  - grid:\n      span_length: [100 ft, 30.48 m]\n")
+                .find("value span_length = 30.48 is given twice (positions 0 and 1, counting from 0, in SI m)"),
+            std::string::npos);
+  EXPECT_NE(first_of(kHead + "sweep:\n  - grid:\n      Vc: [0.30000000000000004, 0.3]\n").find("given twice"),
+            std::string::npos);
+  EXPECT_EQ(first_of(kHead + "sweep:\n  - zip:\n      Vc: [1, 2, 1]\n      k: [1, 2, 1]\n"),
+            "job.yaml:5:7: sweep[0].zip: case (Vc = 1, k = 1) is given twice (positions 0 and 2, "
+            "counting from 0); give each value once");
+  EXPECT_EQ(first_of(kHead + "sweep:\n  - zip:\n      Vc: [1, 2, 1]\n      k: [1, 2, 3]\n"), "(valid)");
+  EXPECT_NE(first_of(kHead + "sweep:\n  - list:\n      - {Vc: 1, k: 2}\n      - {Vc: 1, k: 2}\n")
+                .find("sweep[0].list: case (Vc = 1, k = 2) is given twice"),
+            std::string::npos);
+}
+
+// Files (issue 12, item 4): only regular files of bounded size are read; devices and FIFOs are
+// refused at once (exit 3), never read forever or waited on.
+TEST(HostileJob, OnlyRegularFilesOfBoundedSize) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto io_message = [](const std::filesystem::path& p) {
+    try {
+      load_job(p);
+    } catch (const IoError& e) {
+      return std::string(e.what());
+    } catch (const std::exception& e) {
+      return std::string("not an IoError: ") + e.what();
+    }
+    return std::string("(read)");
+  };
+  EXPECT_EQ(io_message("/dev/zero"),
+            "cannot read job file /dev/zero: not a regular file (a device, FIFO or socket); give "
+            "the path of a YAML file");
+  const auto dir = std::filesystem::temp_directory_path() / ("gw-hostile-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto fifo = dir / "job.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(io_message(fifo).find("not a regular file"), std::string::npos);
+  EXPECT_EQ(io_message(dir), "cannot read job file " + dir.string() + ": it is a directory");
+  EXPECT_EQ(io_message(dir / "absent.yaml"), "cannot read job file " + (dir / "absent.yaml").string() +
+                                                 ": no such file");
+  const auto huge = dir / "huge.yaml";
+  {
+    std::ofstream out(huge);
+    out << kHead << "description: " << std::string(kMaxJobFileBytes, 'x') << "\n";
+  }
+  EXPECT_NE(io_message(huge).find("a job file is at most 8388608 bytes"), std::string::npos);
+  std::filesystem::remove_all(dir);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}

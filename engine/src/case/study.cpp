@@ -7,6 +7,7 @@
 #include <exception>
 #include <limits>
 #include <numbers>
+#include <set>
 #include <stdexcept>
 
 #include "guideway/constant_force.h"
@@ -266,9 +267,24 @@ CaseResult run_case(const CaseSpec& spec) {
       throw ParamError("study", "study must be response or design, got '" + spec.study + "'");
     if (r.status == CaseStatus::Failed) return r;  // a design the family cannot reach, say
     r.status = CaseStatus::Done;
-    for (const auto& [name, values] : r.outputs)
-      for (double v : values)
-        if (std::isinf(v)) throw std::runtime_error("output " + name + " is not finite");
+    // Final guard (hardening issue 12, item 4): never "done" with garbage. Infinities anywhere,
+    // NaN in an output that is always computed, or NaN mixed with numbers in one series fail the
+    // case with the reason. (An output that is NaN as a whole means "not computed": vehicle
+    // outputs without a frequency scale, limiting_frequency when the peak criterion limits.)
+    static const std::set<std::string, std::less<>> always_finite{
+        "Ym", "Mtm", "Ym_span", "Mtm_span", "af", "bf", "ar", "br", "Yof_max", "Yor_max",
+        "EI", "I", "area", "height", "f1", "Vc", "ym", "deflection_ratio", "stress",
+        "concrete_per_length"};
+    for (const auto& [name, values] : r.outputs) {
+      std::size_t nan = 0;
+      for (double v : values) {
+        if (std::isinf(v)) throw std::runtime_error("output " + name + " is not finite (infinite)");
+        if (std::isnan(v)) ++nan;
+      }
+      if (nan > 0 && (always_finite.count(name) > 0 || nan < values.size()))
+        throw std::runtime_error("output " + name + " is not finite (NaN): the numerics broke down "
+                                 "for these parameters");
+    }
     return r;
   } catch (const ParamError& e) {
     CaseResult r;

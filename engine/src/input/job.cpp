@@ -112,10 +112,13 @@ std::size_t invalid_utf8(const std::string& t) {
 // Walks the YAML events once, without building nodes: counts documents and the number of nodes
 // the tree would have with every alias expanded, and stops as soon as that passes the limit (an
 // "alias bomb" of nine nested lists of nine aliases is 9^9 nodes from a few hundred bytes).
+constexpr std::size_t kMaxListEntries = 1000000;  // = kMaxListValues below, and ranges
+
 class ExpansionCounter : public YAML::EventHandler {
  public:
   struct TooLarge {};
   struct SecondDocument { YAML::Mark mark; };
+  struct LongList { YAML::Mark mark; std::size_t limit; };
   explicit ExpansionCounter(std::size_t limit) : limit_(limit) {}
   std::size_t documents = 0;
   std::size_t total = 0;
@@ -127,6 +130,7 @@ class ExpansionCounter : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t anchor) override { leaf(anchor); }
   void OnAlias(const YAML::Mark&, YAML::anchor_t anchor) override {
+    entry();
     const auto it = sizes_.find(anchor);
     add(it == sizes_.end() ? 1 : it->second);
   }
@@ -134,14 +138,14 @@ class ExpansionCounter : public YAML::EventHandler {
                 const std::string&) override {
     leaf(anchor);
   }
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
-    open(anchor);
+    open(anchor, mark, true);
   }
   void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                   YAML::EmitterStyle::value) override {
-    open(anchor);
+    open(anchor, mark, false);
   }
   void OnMapEnd() override { close(); }
 
@@ -149,17 +153,28 @@ class ExpansionCounter : public YAML::EventHandler {
   struct Open {
     YAML::anchor_t anchor;
     std::size_t start;
+    YAML::Mark mark;
+    bool sequence;
+    std::size_t entries;
   };
   void add(std::size_t n) {
     total = n > limit_ - std::min(total, limit_) ? limit_ + 1 : total + n;
     if (total > limit_) throw TooLarge{};
   }
+  // One more entry in the innermost open sequence: lists are capped like ranges, here, before
+  // a tree of a million nodes is built.
+  void entry() {
+    if (stack_.empty() || !stack_.back().sequence) return;
+    if (++stack_.back().entries > kMaxListEntries) throw LongList{stack_.back().mark, kMaxListEntries};
+  }
   void leaf(YAML::anchor_t anchor) {
+    entry();
     add(1);
     if (anchor != YAML::NullAnchor) sizes_[anchor] = 1;
   }
-  void open(YAML::anchor_t anchor) {
-    stack_.push_back({anchor, total});
+  void open(YAML::anchor_t anchor, const YAML::Mark& mark, bool sequence) {
+    entry();
+    stack_.push_back({anchor, total, mark, sequence, 0});
     add(1);
   }
   void close() {
@@ -882,6 +897,11 @@ Job parse_job(const std::string& yaml_text, const std::string& file_label, const
       r.add(YAML::Mark(), "",
             "the YAML would expand to more than " + std::to_string(kMaxYamlNodes) +
                 " nodes (anchors and aliases repeated); a job file this large is refused");
+      throw JobError(std::move(r.diags));
+    } catch (const ExpansionCounter::LongList& e) {
+      r.add(e.mark, "", "a list of more than " + std::to_string(e.limit) +
+                            " entries; lists are capped at " + std::to_string(e.limit) +
+                            " values, as ranges are");
       throw JobError(std::move(r.diags));
     } catch (const ExpansionCounter::SecondDocument& e) {
       r.add(e.mark, "", "a second YAML document: a job file holds one document (remove the --- "
