@@ -8,6 +8,7 @@
 // shards that are not. Regenerating the script after a failed or timed-out array therefore
 // resubmits just the rest, and each resubmitted shard resumes from its journal. When every shard is
 // complete the script submits the merge alone.
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -120,6 +121,30 @@ fs::path this_executable() {
   if (ec || self.empty())
     throw UsageError("cannot find the path of this guideway binary (/proc/self/exe): give --guideway PATH");
   return self;
+}
+
+// Every string that goes into the script is single-quoted where the shell reads it; a control
+// character (a newline above all) could still end a comment or a heredoc line, so it is refused.
+void check_script_text(const std::string& what, const std::string& value) {
+  auto escaped = [](const std::string& v) {  // the message stays on one line
+    std::string out;
+    for (unsigned char c : v) {
+      if (c == '\n') out += "\\n";
+      else if (c == '\t') out += "\\t";
+      else if (c == '\r') out += "\\r";
+      else if (c < 0x20 || c == 0x7F) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\x%02X", c);
+        out += buf;
+      } else out += static_cast<char>(c);
+    }
+    return out;
+  };
+  for (unsigned char c : value)
+    if (c < 0x20 || c == 0x7F)
+      throw UsageError(what + " \"" + escaped(value) + "\"" +
+                       ": contains a control character (newline, tab, ...), which cannot go "
+                       "safely into a Slurm script; rename it");
 }
 
 void check_sbatch_value(const std::string& option, const std::string& value, const std::regex& ok,
@@ -238,7 +263,7 @@ std::string make_script(const ScriptInputs& in) {
     << "GUIDEWAY_MERGE\n"
     << ")\n"
     << "merge_id=${merge_id%%;*}\n"
-    << "echo \"guideway slurm: merge job $merge_id -> " << in.output.string() << "\"\n";
+    << "echo \"guideway slurm: merge job $merge_id -> \"" << shell_quote(in.output.string()) << "\n";
   return s.str();
 }
 
@@ -290,8 +315,9 @@ int slurm(const SlurmArgs& args) {
   check_sbatch_value("--time", args.time, std::regex("[0-9:-]+|UNLIMITED|INFINITE|infinite"),
                      "a Slurm time limit such as 30, 2:00:00 or 1-12:00:00");
   for (const auto& o : args.sbatch_options)
-    if (o.rfind("--", 0) != 0 || o.find('\n') != std::string::npos)
-      throw UsageError("--sbatch-option " + shell_quote(o) +
+    if (o.rfind("--", 0) != 0 ||
+        std::any_of(o.begin(), o.end(), [](unsigned char c) { return c < 0x20 || c == 0x7F; }))
+      throw UsageError("--sbatch-option " + shell_quote(o.substr(0, o.find_first_of("\n\r"))) +
                        ": expected one long sbatch option such as --mem=4G or --account=proj");
 
   ScriptInputs in;
@@ -313,6 +339,11 @@ int slurm(const SlurmArgs& args) {
     if (!shard_complete(job, i, args.tasks, part_path(in.output, i, args.tasks)))
       in.pending.push_back(i);
   in.command_line = command_line(args);
+  check_script_text("the guideway binary path", in.guideway.string());
+  check_script_text("the job path", in.job.string());
+  check_script_text("the working directory", in.workdir.string());
+  check_script_text("the output path (-o)", in.output.string());
+  check_script_text("the command line", in.command_line);
 
   const std::string text = make_script(in);
   fs::path script = args.script;
@@ -351,10 +382,10 @@ CLI::App* add_slurm_command(CLI::App& app, Action& action) {
       "current directory; Slurm logs go to <OUT dir>/slurm-logs/. A shard is complete when its\n"
       "part already holds every case it owns: regenerate after failures to resubmit only the rest.\n\n"
       "Example:\n"
-      "  guideway slurm sweeps/fig3-1.yaml --tasks 8 --cpus-per-task 4 --partition debug \\\n"
-      "      --time 1:00:00 --script fig3-1.slurm.sh\n"
-      "  bash fig3-1.slurm.sh                       # or add --submit to do both\n"
-      "  guideway status results/fig3-1.h5          # once the merge job has run\n\n"
+      "  guideway slurm sweeps/fig-3-1.yaml --tasks 8 --cpus-per-task 4 --partition debug \\\n"
+      "      --time 1:00:00 --script fig-3-1.slurm.sh\n"
+      "  bash fig-3-1.slurm.sh                      # or add --submit to do both\n"
+      "  guideway status results/fig-3-1.h5         # once the merge job has run\n\n"
       "Without Slurm: see docs/scale-out.md (GNU parallel, shell loops, several machines).");
   sub->add_option("job", args->job, "job file (YAML)")->required();
   sub->add_option("--tasks", args->tasks, "number of shards N (array tasks 1..N)")

@@ -204,3 +204,75 @@ def test_help_has_an_example(tmp_path):
     p = subprocess.run([str(GUIDEWAY), "slurm", "--help"], capture_output=True, text=True)
     assert p.returncode == 0
     assert "Example:" in p.stdout and "--tasks 8" in p.stdout and "docs/scale-out.md" in p.stdout
+
+
+HOSTILE_NAMES = ["dir $(touch PWNED_dollar)", "tick `touch PWNED_tick`", "q'uo\"te", "sp  ace;&|<>*?", "back\\slash $HOME"]
+
+
+@pytest.mark.parametrize("name", HOSTILE_NAMES)
+def test_hostile_paths_are_never_run_by_the_shell(tmp_path, name):
+    """Hardening issue 12, item 6: `$(...)`, backticks, quotes, spaces and metacharacters in the
+    working directory, the job path, the -o path and the guideway binary path are single-quoted:
+    the generated script and its batch scripts, run with bash and stand-ins for sbatch and
+    guideway, pass every path through literally and execute nothing from them."""
+    work = tmp_path / name
+    work.mkdir()
+    job = work / ("job " + name + ".yaml")
+    shutil.copy(SMOKE, job)
+    out = work / ("out " + name) / "cube.h5"
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    calls = tmp_path / "calls"
+    calls.mkdir()
+    # sbatch stand-in: keeps each batch script and prints an id; guideway stand-in: records argv.
+    (bin_dir / "sbatch").write_text(f"""#!/bin/bash
+set -eu
+n=$(ls '{calls}' | wc -l)
+cat >'{calls}'/batch-$n.sh
+printf '%s\\n' "$@" >'{calls}'/sbatch-args-$n
+echo $((1000 + n))
+""")
+    fake_gw = work / ("fake guideway " + name)
+    fake_gw.write_text(f"""#!/bin/bash
+printf '%s\\n' "$@" >>'{calls}'/guideway-argv
+""")
+    for f in (bin_dir / "sbatch", fake_gw):
+        f.chmod(0o755)
+    script = tmp_path / "go.sh"
+    p = slurm(job, "--tasks", 2, "-o", out, "--script", script, "--guideway", fake_gw, cwd=work)
+    text = script.read_text()
+    assert bash_syntax_ok(text, tmp_path).returncode == 0
+    env = dict(os.environ, PATH=f"{bin_dir}:{os.environ['PATH']}")
+    r = subprocess.run(["bash", str(script)], cwd=work, env=env, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert f"-> {out}" in r.stdout  # the echo prints the path literally
+    batches = sorted(calls.glob("batch-*.sh"))
+    assert len(batches) == 2
+    for b in batches:
+        assert subprocess.run(["bash", "-n", str(b)]).returncode == 0
+        rb = subprocess.run(["bash", str(b)], cwd=work, env=dict(env, SLURM_ARRAY_TASK_ID="1"),
+                            capture_output=True, text=True, timeout=60)
+        assert rb.returncode == 0, rb.stderr
+    argv = (calls / "guideway-argv").read_text().split("\n")
+    assert str(job) in argv and str(out) in argv
+    assert str(out.parent / "cube.part-1-of-2.h5") in argv and str(out.parent / "cube.part-2-of-2.h5") in argv
+    sbatch_args = "\n".join(f.read_text() for f in calls.glob("sbatch-args-*"))
+    assert f"--chdir={work}" in sbatch_args
+    # Nothing was executed from a name: no PWNED file anywhere under the test directory or in cwd.
+    assert not [f for f in tmp_path.rglob("PWNED*")], list(tmp_path.rglob("PWNED*"))
+    assert not list(Path.cwd().glob("PWNED*"))
+
+
+@pytest.mark.parametrize("bad", ["new\nline", "tab\there", "cr\rhere"])
+def test_control_characters_in_paths_are_refused(tmp_path, bad):
+    d = tmp_path / bad
+    d.mkdir()
+    job = d / "job.yaml"
+    shutil.copy(SMOKE, job)
+    p = slurm(job, "--tasks", 2, cwd=tmp_path, check=False)
+    assert p.returncode == 2, p.stderr
+    assert "contains a control character" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    p = slurm(SMOKE, "--tasks", 2, "-o", d / "x.h5", cwd=tmp_path, check=False)
+    assert p.returncode == 2 and "the output path (-o)" in p.stderr
+    p = slurm(SMOKE, "--tasks", 2, "--sbatch-option=--mem=1G\n#SBATCH --x", cwd=tmp_path, check=False)
+    assert p.returncode == 2
