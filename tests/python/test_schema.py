@@ -127,3 +127,53 @@ def test_plan_json_lists_every_case():
     assert len(set(ids)) == 9 and all(re.fullmatch(r"[0-9a-f]{16}", i) for i in ids)
     # completed parameters: section defaults from height (5e6 psi = 3.447e10 Pa)
     assert plan["cases"][0]["params"]["E"] == pytest.approx(3.4473786465841e10, rel=1e-12)
+
+
+def catalogue():
+    need_binary()
+    out = subprocess.run([str(BINARY), "schema", "--json"], capture_output=True, text=True, check=True).stdout
+    return json.loads(out)["catalogue"]
+
+
+def test_docs_parameter_table_matches_the_catalogue():
+    """docs/job-files.md "Parameters": every catalogue key has a row, and its default column shows
+    the catalogue's default (the catalogue is the one source, issue 10 item 1a)."""
+    rows = {}
+    for line in (ROOT / "docs" / "job-files.md").read_text().replace("\\|", "/").splitlines():
+        m = re.match(r"\| (`[^|]+`) \| [RD ]+ \|[^|]*\|[^|]*\|([^|]*)\|", line)
+        if m:
+            for key in re.findall(r"`([A-Za-z_]+)`", m.group(1)):
+                rows[key] = m.group(2).replace("³", "^3").replace("`", "").strip()
+    for p in catalogue()["parameters"]:
+        assert p["name"] in rows, f"docs/job-files.md has no row for {p['name']}"
+        if p["default_text"]:
+            assert p["default_text"] in rows[p["name"]], (p["name"], p["default_text"], rows[p["name"]])
+
+
+def test_schema_refuses_bare_dimensional_numbers_unless_units_si(validator):
+    """Usability issue 11, item 1, in the schema: a bare number for a dimensional key is refused,
+    with units it is accepted, and units: si accepts it bare; zero needs no unit."""
+    base = {"guideway": 1, "name": "t", "study": "design",
+            "fixed": {"weight": 60000, "speed": "150 mph", "span_length": "100 ft", "fv": "2 Hz"}}
+    def ok(doc):
+        return not list(validator.iter_errors(doc))
+    assert not ok(base)
+    assert ok(dict(base, fixed=dict(base["fixed"], weight="60000 lb")))
+    assert ok(dict(base, units="si"))
+    assert ok(dict(base, fixed=dict(base["fixed"], weight="60000 lb", pad_length=0)))
+    assert not ok(dict(base, fixed=dict(base["fixed"], weight="60000 lb", pad_length="3")))
+    sweep = {"guideway": 1, "name": "t", "fixed": {"Vc": 1},
+             "sweep": [{"grid": {"span_length": {"from": 10, "to": "30 m", "step": "10 m"}}}]}
+    assert not ok(sweep)
+    assert ok(dict(sweep, units="si"))
+    # Structured values: section family dimensions are the family's own, lengths with units.
+    sec = lambda s: dict(base, fixed=dict(base["fixed"], weight="60000 lb", section=s))
+    assert ok(sec({"family": "box", "width": "3 m", "web_thickness": "10 in"}))
+    assert not ok(sec({"family": "box", "web": "10 in"}))
+    assert not ok(sec({"family": "twin_i_beam", "width": "3 m"}))
+    assert not ok(sec({"family": "box", "width": 3}))
+    assert not ok(sec({"table": [["1 m", "0.1 m^4", "1 m^2"], ["2 m", 0.2, "1 m^2"]]}))
+    assert not ok(dict(base, fixed=dict(base["fixed"], weight="60000 lb",
+                                        comfort={"table": [[1, "0.04 g"], ["2 Hz", "0.04 g"]]})))
+    assert not ok(dict(base, fixed=dict(base["fixed"], weight="60000 lb", check_speeds=["90 mph", 100])))
+    assert not ok(dict(base, units="imperial"))

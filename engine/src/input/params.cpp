@@ -43,7 +43,9 @@ ParamInfo with_default(ParamInfo p, DefaultWhen when, ParamValue value, std::str
                        std::string unless = {}) {
   if (const double* d = std::get_if<double>(&value)) value = canonical_number(*d);
   p.default_when = when;
-  p.default_text = text.empty() ? canonical_text(value) : std::move(text);
+  p.default_text = !text.empty() ? std::move(text)
+                   : std::holds_alternative<double>(value) ? display_number(std::get<double>(value))
+                                                           : std::get<std::string>(value);
   p.default_value = std::move(value);
   p.default_unless = std::move(unless);
   return p;
@@ -828,7 +830,10 @@ std::string display_number(double x) {
     std::snprintf(buf, sizeof buf, "%.0f", x);
     return buf;
   }
-  return detail::format_number(x);
+  std::string out = detail::format_number(x);  // "1e-04" -> "1e-4"
+  const std::size_t e = out.find('e');
+  if (e != std::string::npos && e + 2 < out.size() && out[e + 2] == '0') out.erase(e + 2, 1);
+  return out;
 }
 
 std::string ParamInfo::doc_line() const {
