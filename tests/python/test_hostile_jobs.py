@@ -151,3 +151,26 @@ def test_sigint_during_planning_is_honoured_within_a_second(tmp_path):
             p.kill()
     assert time.monotonic() - t0 < 1.0
     assert p.returncode == 130, p.stderr.read()
+
+
+def test_units_us_displays_parameters_as_written_and_is_recorded_in_the_cube(tmp_path):
+    """Usability issue 11, item 1: `plan` shows parameters in the job's units (or --units), the
+    cube records the job's units for displays, and its data stay SI."""
+    h5py = pytest.importorskip("h5py")
+    job = tmp_path / "us.yaml"
+    job.write_text(HEAD + "units: us\nfixed: {Vc: 1, span_length: 100 ft}\nsweep:\n  - grid:\n"
+                          "      pad_length: [10 ft, 30 ft]\n")
+    us = subprocess.run([str(BINARY), "plan", str(job)], cwd=tmp_path, capture_output=True, text=True)
+    assert us.returncode == 0, us.stderr
+    assert "span_length = 100 ft" in us.stdout and "10, 30  [ft]" in us.stdout
+    si = subprocess.run([str(BINARY), "plan", str(job), "--units", "si"], cwd=tmp_path,
+                        capture_output=True, text=True)
+    assert "span_length = 30.48 m" in si.stdout and "3.048, 9.144  [m]" in si.stdout
+    assert "estimate: about " in si.stdout
+    r = subprocess.run([str(BINARY), "run", str(job), "-o", str(tmp_path / "us.h5"), "-q"], cwd=tmp_path,
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(tmp_path / "us.h5", "r") as f:
+        units = f.attrs["display_units"]
+        assert (units.decode() if isinstance(units, bytes) else units) == "us"
+        assert list(f["pad_length"][()]) == [3.048, 9.144]  # SI, canonical (10 ft, 30 ft)

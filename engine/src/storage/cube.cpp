@@ -331,6 +331,8 @@ Cube CubeBuilder::finish(const Journal& journal) {
   cube.attrs["created"] = iso8601_utc_now();
   cube.attrs["study"] = job.study;
   cube.attrs["solver"] = job.solver;
+  // The job's `units:` (si | us) for readers that display values: data stay SI.
+  cube.attrs["display_units"] = job.units.empty() ? "si" : job.units;
   cube.attrs["journal_end"] = std::to_string(journal.end_offset());
   if (plan_->shard.partial())
     cube.attrs["shard"] = std::to_string(plan_->shard.index) + "/" + std::to_string(plan_->shard.count);
@@ -497,7 +499,7 @@ Cube read_cube(const std::filesystem::path& path) {
                   " is not supported (this engine reads format 1)");
   Cube cube;
   for (const char* key : {"engine_version", "git_commit", "job_sha256", "job_yaml", "job_name",
-                          "created", "study", "solver", "shard"})
+                          "created", "study", "solver", "shard", "display_units"})
     if (file.has_attr(key)) cube.attrs[key] = file.attr_string(key);
 
   auto read_coord = [&](const std::string& name) {
