@@ -45,6 +45,7 @@ struct RunArgs {
   std::string shard;
   bool retry_failed = false;
   bool fresh = false;
+  bool force = false;
   bool quiet = false;
 };
 
@@ -58,15 +59,18 @@ CLI::App* add_run_command(CLI::App& app, Action& action) {
       "Re-running the same command resumes: finished cases are never recomputed.\n"
       "Exit: 0 all done, 1 some cases failed (cube written), 2 bad job, 3 I/O, 130 interrupted.");
   sub->add_option("job", args->job, "job file (YAML)")->required();
-  sub->add_option("-j,--jobs", args->jobs, "worker threads (default 2)")->check(CLI::PositiveNumber);
+  sub->add_option("-j,--jobs", args->jobs, "worker threads, 1 to 256 (default 2)");
   sub->add_option("-o,--output", args->output,
                   "output cube (default results/<name>.h5, or results/<name>.part-I-of-N.h5)");
   sub->add_option("--shard", args->shard,
                   "run only share I of N (1 <= I <= N): cases whose index modulo N is I-1");
   sub->add_flag("--retry-failed", args->retry_failed, "run failed cases again");
   sub->add_flag("--fresh", args->fresh, "discard the journal and any old output first");
+  sub->add_flag("--force", args->force,
+                "replace an output that is not a cube of this job (a file, a foreign cube, a link)");
   sub->add_flag("-q,--quiet", args->quiet, "no progress line, only the final summary");
   action = [args] {
+    check_jobs(args->jobs);
     const Job job = load_job(args->job);
     SweepOptions options;
     if (!args->shard.empty()) options.shard = parse_shard(args->shard);
@@ -75,6 +79,13 @@ CLI::App* add_run_command(CLI::App& app, Action& action) {
     options.jobs = args->jobs;
     options.retry_failed = args->retry_failed;
     options.fresh = args->fresh;
+    options.force = args->force;
+    {
+      std::error_code ec;
+      if (std::filesystem::equivalent(options.output, args->job, ec))
+        throw UsageError("run: output " + options.output.string() + " is the job file itself; "
+                         "choose another -o");
+    }
     options.quiet = args->quiet;
     options.progress = !args->quiet && ::isatty(STDERR_FILENO) == 1;
     options.stop = &g_stop;

@@ -17,7 +17,7 @@ int status_of(const std::filesystem::path& output) {
   std::error_code ec;
   const auto jp = journal_path_for(output);
   if (std::filesystem::exists(jp, ec)) {
-    auto journal = Journal::open_read(jp);
+    auto journal = Journal::open_read(jp, &std::cerr);  // damage skipped is reported by byte
     std::size_t done = 0, failed = 0;
     for (const auto& [id, e] : journal->index()) (e.status == CaseStatus::Done ? done : failed)++;
     const std::size_t planned = journal->header().planned_cases;
@@ -31,6 +31,13 @@ int status_of(const std::filesystem::path& output) {
         if (r.status == CaseStatus::Failed && e != nullptr && e->status == CaseStatus::Failed)
           std::cout << "  failed " << r.case_id << ": " << r.error << "\n";
       });
+    }
+    if (std::filesystem::exists(output, ec)) {
+      try {
+        (void)read_cube(output);  // verifies every dataset
+      } catch (const IoError& e) {
+        std::cerr << "warning: " << e.what() << "; the next `guideway run` rebuilds it from the journal\n";
+      }
     }
     return kExitOk;
   }

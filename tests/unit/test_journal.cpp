@@ -187,8 +187,10 @@ TEST(Journal, CorruptLastRecordIsDroppedToo) {
   EXPECT_EQ(j->record_count(), 1u);
 }
 
-// Damage followed by valid records is not an interruption: refuse, do not silently lose data.
-TEST(Journal, CorruptionInTheMiddleIsAnIoError) {
+// Damage followed by valid records is not an interruption: every valid record on both sides is
+// kept (issue 12 item 2), the damaged one is reported by byte position, and the advice is not
+// --fresh (which would discard them all).
+TEST(Journal, DamageInTheMiddleKeepsEveryValidRecordAndSaysWhere) {
   ScratchDir dir("journal");
   const auto path = dir / "out.h5.journal";
   std::ostringstream w;
@@ -202,16 +204,143 @@ TEST(Journal, CorruptionInTheMiddleIsAnIoError) {
     j->append(record("c", 3));
   }
   flip_byte(path, first_end - 2);  // inside record a
-  const auto size_before = std::filesystem::file_size(path);
+  {
+    std::ostringstream reading;
+    auto r = Journal::open_read(path, &reading);  // read-only: skipped, not rewritten
+    EXPECT_EQ(r->record_count(), 2u);
+    ASSERT_EQ(r->skipped().size(), 1u);
+    EXPECT_NE(reading.str().find("skipped"), std::string::npos) << reading.str();
+    std::size_t visited = 0;
+    r->for_each_record([&](const CaseRecord&) { ++visited; });
+    EXPECT_EQ(visited, 2u);
+  }
+  std::ostringstream warnings;
+  auto j = Journal::open_for_append(path, header_of(), warnings);
+  EXPECT_EQ(j->record_count(), 2u);
+  EXPECT_EQ(j->find("a"), nullptr);
+  ASSERT_NE(j->find("b"), nullptr);
+  ASSERT_NE(j->find("c"), nullptr);
+  EXPECT_NE(warnings.str().find("damaged bytes at byte "), std::string::npos) << warnings.str();
+  EXPECT_EQ(warnings.str().find("--fresh"), std::string::npos) << warnings.str();
+  EXPECT_TRUE(std::filesystem::exists(path.string() + ".damaged"));  // the original, kept
+  EXPECT_DOUBLE_EQ(j->read_at(j->find("c")->offset).outputs.at("Ym").at(0), 3.0);
+  j.reset();
+  // The rewritten journal is clean: a second open skips nothing.
+  std::ostringstream again;
+  EXPECT_EQ(Journal::open_for_append(path, header_of(), again)->record_count(), 2u);
+  EXPECT_EQ(again.str().find("skipped"), std::string::npos) << again.str();
+}
+
+namespace {
+// A journal of `n` records with ids r0..r(n-1); returns the offset of each record.
+std::vector<std::uint64_t> write_records(const std::filesystem::path& path, std::size_t n) {
+  std::ostringstream w;
+  std::vector<std::uint64_t> offsets;
+  auto j = Journal::open_for_append(path, header_of(), w);
+  for (std::size_t i = 0; i < n; ++i) j->append(record("r" + std::to_string(i), static_cast<double>(i)));
+  j->sync();
+  for (std::size_t i = 0; i < n; ++i) offsets.push_back(j->find("r" + std::to_string(i))->offset);
+  return offsets;
+}
+
+void set_byte(const std::filesystem::path& p, std::uintmax_t offset, char value) {
+  std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(static_cast<std::streamoff>(offset));
+  f.write(&value, 1);
+}
+}  // namespace
+
+// The hostile review's case (issue 12): one high bit flipped in the length of a record in the
+// middle of 6000 made the reader take it for a torn tail and drop the 3000 after it.
+TEST(Journal, HighBitFlippedInAMiddleLengthLosesOnlyThatRecord) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  const auto offsets = write_records(path, 6000);
+  const std::uint64_t at = offsets[3000];
+  set_byte(path, at + 3, static_cast<char>(0x80));  // length's high byte: ~2 GiB, past the file
+  std::ostringstream warnings;
+  auto j = Journal::open_for_append(path, header_of(), warnings);
+  EXPECT_EQ(j->record_count(), 5999u);
+  EXPECT_EQ(j->find("r3000"), nullptr);
+  EXPECT_NE(j->find("r2999"), nullptr);
+  EXPECT_NE(j->find("r3001"), nullptr);
+  EXPECT_NE(j->find("r5999"), nullptr);
+  EXPECT_NE(warnings.str().find("at byte " + std::to_string(at)), std::string::npos) << warnings.str();
+}
+
+// A power loss typically leaves the file extended with zeros: a torn tail, not damage.
+TEST(Journal, ZeroFilledTailIsTruncatedWithoutLosingRecords) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  write_records(path, 50);
+  const auto size = std::filesystem::file_size(path);
+  {
+    std::ofstream f(path, std::ios::app | std::ios::binary);
+    const std::string zeros(1000, '\0');
+    f.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
+  }
+  std::ostringstream warnings;
+  auto j = Journal::open_for_append(path, header_of(), warnings);
+  EXPECT_EQ(j->record_count(), 50u);
+  EXPECT_NE(warnings.str().find("zero-filled tail (1000 bytes at byte " + std::to_string(size)),
+            std::string::npos) << warnings.str();
+  EXPECT_EQ(warnings.str().find("--fresh"), std::string::npos);
+  j.reset();
+  EXPECT_EQ(std::filesystem::file_size(path), size);
+}
+
+// A zeroed block in the middle (a lost page) and a second damaged record further on: both are
+// skipped, each reported by position, every record outside them kept.
+TEST(Journal, TwoDamagedRegionsAreEachSkippedAndReported) {
+  ScratchDir dir("journal");
+  const auto path = dir / "out.h5.journal";
+  const auto offsets = write_records(path, 200);
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(offsets[20]));
+    const std::string zeros(offsets[23] - offsets[20], '\0');  // records 20, 21, 22 zeroed
+    f.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
+  }
+  flip_byte(path, offsets[150] + 20);  // inside record 150's payload
+  std::ostringstream warnings;
+  auto j = Journal::open_read(path, &warnings);
+  EXPECT_EQ(j->record_count(), 196u);
+  ASSERT_EQ(j->skipped().size(), 2u);
+  EXPECT_EQ(j->skipped()[0].from, offsets[20]);
+  EXPECT_EQ(j->skipped()[0].to, offsets[23]);
+  EXPECT_EQ(j->skipped()[1].from, offsets[150]);
+  EXPECT_EQ(j->skipped()[1].to, offsets[151]);
+  for (int id : {19, 23, 149, 151, 199}) EXPECT_NE(j->find("r" + std::to_string(id)), nullptr) << id;
+  for (int id : {20, 21, 22, 150}) EXPECT_EQ(j->find("r" + std::to_string(id)), nullptr) << id;
+}
+
+// A planted symbolic link in place of the journal or the lock is refused, its target untouched.
+TEST(Journal, SymbolicLinksAreNeverFollowed) {
+  ScratchDir dir("journal");
+  const auto target = dir / "precious.txt";
+  { std::ofstream(target) << "keep me\n"; }
+  std::filesystem::create_symlink(target, dir / "out.h5.journal");
+  std::filesystem::create_symlink(target, dir / "out.h5.lock");
+  std::ostringstream w;
+  EXPECT_THROW(Journal::open_for_append(dir / "out.h5.journal", header_of(), w), IoError);
   try {
-    Journal::open_for_append(path, header_of(), w);
+    OutputLock lock(dir / "out.h5");
     FAIL() << "expected an IoError";
   } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("corrupt journal record at byte"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("followed by more data"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("symbolic link"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(std::filesystem::file_size(path), size_before);  // nothing truncated
-  EXPECT_THROW(Journal::open_read(path), IoError);
+  std::ifstream in(target);
+  std::string text;
+  std::getline(in, text);
+  EXPECT_EQ(text, "keep me");
+}
+
+// No stray lock file after a clean exit (issue 11 item 7).
+TEST(Journal, LockFileIsRemovedWhenReleased) {
+  ScratchDir dir("journal");
+  { OutputLock lock(dir / "out.h5"); EXPECT_TRUE(std::filesystem::exists(dir / "out.h5.lock")); }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.h5.lock"));
+  OutputLock again(dir / "out.h5");  // and it can be taken again
 }
 
 // Issue 5: an edited job reuses every finished case. Records are keyed by the physical case id,

@@ -73,6 +73,9 @@ struct Cube {
   std::vector<std::string> solver_used;
   // Root attributes (strings); guideway_format is written as an integer.
   std::map<std::string, std::string> attrs;
+  // The journal records (Journal::encode bytes) of the cube's cases, latest per id, in plan
+  // order: `/guideway/journal_records`, from which a cube alone is resumed or extended.
+  std::string journal_records;
 
   std::size_t cells() const { return status.size(); }
   std::vector<std::size_t> shape() const;
@@ -115,8 +118,21 @@ class CubeBuilder {
 Cube assemble_cube(const Job& job, const Plan& plan, const Journal& journal,
                    const std::vector<OutputInfo>& catalogue);
 
-// Writes atomically (temporary file + rename).
+// Output safety (docs/running-sweeps.md "Output safety"): `run`, `merge` and `export` write only
+// to a path that is absent or holds a cube of the same job (`job_name`). Anything else is a
+// UsageError naming the path, what it is, and `--force` (a directory or a device is refused even
+// with --force). `command` prefixes the message ("run", "merge", "export").
+void check_output_target(const std::filesystem::path& output, const std::string& job_name,
+                         bool force, const std::string& command);
+// "" when absent; else what the path holds ("a directory", "not an HDF5 file", "a cube of job
+// 'x'", ...); `same_job` when it is a cube of `job_name`.
+std::string describe_existing_output(const std::filesystem::path& path, const std::string& job_name,
+                                     bool& same_job);
+
+// Writes atomically (temporary OUT.tmp-<pid>, created exclusively, then rename).
 void write_cube(const Cube& cube, const std::filesystem::path& path);
+// Reads and verifies a cube (every dataset's digest and Fletcher-32 checksum); damage is an
+// IoError naming the file and the dataset.
 Cube read_cube(const std::filesystem::path& path);
 
 // Counts of a cube's cells (a shard part counts only its own cells).

@@ -24,6 +24,17 @@ namespace guideway::h5 {
 // Switches off HDF5's automatic error printing (idempotent, thread-compatible).
 void silence_library_errors();
 
+// The library's current error stack walked into one line (its innermost cause first, e.g.
+// "file write failed (No space left on device)"), then cleared; "" when the stack is empty.
+std::string library_error_text();
+
+// Integrity (docs/cube-format.md "Integrity"): every dataset the engine writes carries
+// `guideway_sha256`, the SHA-256 of its values in a canonical byte form (numbers: little-endian
+// IEEE/two's complement of the file type; strings: each string's UTF-8 bytes and a NUL), and
+// chunked datasets also HDF5's Fletcher-32 filter. Reads verify both: damage is an IoError naming
+// the file and the dataset, never data.
+inline constexpr const char* kDigestAttribute = "guideway_sha256";
+
 // A move-only owned hid_t with its close function.
 class Handle {
  public:
@@ -41,6 +52,13 @@ class Handle {
   hid_t id() const { return id_; }
   bool valid() const { return id_ >= 0; }
   void reset();
+  // Gives up ownership without closing (the caller closes, checked).
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = -1;
+    closer_ = nullptr;
+    return id;
+  }
 
  private:
   void swap(Handle& other) noexcept {
@@ -63,7 +81,8 @@ class Node {
   hid_t id() const { return handle_.id(); }
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
-  [[noreturn]] void fail(const std::string& what) const;
+  [[noreturn]] void fail(const std::string& what) const;  // appends library_error_text()
+  friend void close_file(Node& file);
 
   // --- attributes (on any node) ---
   void set_attr(const std::string& name, const std::string& value) const;  // scalar vlen string
@@ -96,14 +115,17 @@ class Node {
   std::vector<std::int64_t> read_int64() const;
   std::vector<std::uint8_t> read_uint8() const;
   std::vector<std::string> read_strings() const;
+  // True when the dataset carries a digest (written by this engine version or later).
+  bool has_digest() const { return has_attr(kDigestAttribute); }
   // Dimension scales (H5DS): make this dataset the scale `dim_name`; attach `scale` to axis `axis`.
   void make_scale(const std::string& dim_name) const;
   void attach_scale(const Node& scale, unsigned axis) const;
 
  private:
   Node create_dataset(const std::string& name, const std::vector<std::size_t>& dims,
-                      hid_t type) const;
+                      hid_t type, std::size_t element_size) const;
   void write_all(hid_t type, const void* data, const char* what) const;
+  void check_digest(const std::string& digest) const;
   std::string child_path(const std::string& name) const;
 
   Handle handle_;
@@ -111,8 +133,15 @@ class Node {
   std::string path_;
 };
 
-// A new file (truncating any existing one), or an existing file opened read-only.
+// A new file (the path must not exist: H5F_ACC_EXCL, so a planted file or symbolic link is never
+// written through), or an existing file opened read-only. Files close with H5F_CLOSE_STRONG.
 Node create_file(const std::filesystem::path& path);
 Node open_file_read(const std::filesystem::path& path);
+// Flushes and closes a file node, checking both (disk full is reported here, not lost in a
+// destructor). Afterwards the node is empty.
+void close_file(Node& file);
+// Closes every object the library still has open (after a failure), so nothing is left for the
+// library's atexit handler to flush. Returns how many were open.
+std::size_t close_all_open_objects();
 
 }  // namespace guideway::h5

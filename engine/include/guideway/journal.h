@@ -81,7 +81,9 @@ class Journal {
                                                   const JournalHeader& expected,
                                                   std::ostream& warnings);
   // Opens read-only (another run may be appending): a torn tail is ignored, not truncated.
-  static std::unique_ptr<Journal> open_read(const std::filesystem::path& path);
+  // Damage in the middle is skipped (and reported on `warnings` when given), as on append.
+  static std::unique_ptr<Journal> open_read(const std::filesystem::path& path,
+                                            std::ostream* warnings = nullptr);
 
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
@@ -97,6 +99,11 @@ class Journal {
   // Offset after the last valid record: with the job hash, identifies the journal a cube was
   // assembled from (the cube records it as `journal_end`).
   std::uint64_t end_offset() const { return end_; }
+  // Damaged byte ranges skipped when the journal was read, [from, to), in file order.
+  struct Skipped {
+    std::uint64_t from = 0, to = 0;
+  };
+  const std::vector<Skipped>& skipped() const { return skipped_; }
 
   // Appends one record (thread-safe; one writer in practice). Records are written and
   // fdatasync'ed together when the last sync is more than ~1 s old (or a MiB is pending); a
@@ -110,6 +117,16 @@ class Journal {
   void sync();  // fsync now
 
   CaseRecord read_at(std::uint64_t offset) const;
+  // The encoded bytes (length, CRC, payload) of the record at `offset`, CRC-checked.
+  std::string read_raw_at(std::uint64_t offset) const;
+  // Walks records in encoded bytes (a cube's embedded journal): visit(case_id, bytes of one
+  // record). Malformed bytes are an IoError naming `label`.
+  static void for_each_encoded(std::string_view records, const std::string& label,
+                               const std::function<void(std::string_view, std::string_view)>& visit);
+  // Creates the journal `path` from a header and encoded records (atomically); the records are
+  // checked first. For resuming from a cube whose journal is gone.
+  static void create_from_records(const std::filesystem::path& path, const JournalHeader& header,
+                                  std::string_view records);
   // Every record in file order (duplicates included), without keeping them; sequential reads.
   void for_each_record(const std::function<void(const CaseRecord&)>& visit) const;
   // Only the latest record of each id, in file order.
@@ -135,6 +152,9 @@ class Journal {
  private:
   Journal() = default;
   void load(bool writable, std::ostream* warnings, const std::string& label);
+  // Replaces the file by `header` and the valid records (atomically); reloads.
+  void rewrite(const JournalHeader& header, bool keep_damaged);
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> valid_spans() const;
   void start_flusher();
   void stop_flusher();
   // Appends pending_ to the file (and fdatasyncs when asked); takes io_mutex_, then mutex_.
@@ -149,6 +169,7 @@ class Journal {
   std::uint64_t end_ = 0;  // offset after the last valid record
   std::size_t records_ = 0;
   Index index_;
+  std::vector<Skipped> skipped_;
 
   mutable std::string pending_;  // appended records not yet written
   mutable std::mutex io_mutex_;  // serialises writes to the file, in append order
@@ -166,7 +187,8 @@ std::filesystem::path journal_path_for(const std::filesystem::path& output);  //
 std::filesystem::path lock_path_for(const std::filesystem::path& output);     // OUT.h5.lock
 
 // An exclusive flock(2) on OUT.h5.lock held for the lifetime of the object; the file holds the
-// owner's pid. A second run on the same output gets an IoError (exit 3):
+// owner's pid, is opened with O_NOFOLLOW (a symbolic link is refused), and is removed when the
+// lock is released. A second run on the same output gets an IoError (exit 3):
 // "another guideway run holds OUT.h5.lock (pid N)".
 class OutputLock {
  public:
@@ -176,6 +198,7 @@ class OutputLock {
   ~OutputLock();
 
  private:
+  std::filesystem::path path_;
   int fd_ = -1;
 };
 

@@ -55,6 +55,7 @@ struct SweepOptions {
   Shard shard;
   bool retry_failed = false;
   bool fresh = false;
+  bool force = false;            // replace an output that is not a cube of this job
   bool quiet = false;
   bool progress = false;         // rewrite a progress line on `log` (a TTY)
   const std::atomic<bool>* stop = nullptr;  // set by SIGINT/SIGTERM: finish running cases, stop
@@ -77,7 +78,18 @@ struct SweepSummary {
   std::string line() const;    // "guideway run: 1200 done, 3 failed, 0 pending ... -> OUT"
 };
 
-// Runs the sweep. I/O failures are IoErrors (exit 3); a journal of another job a UsageError.
+// Most worker threads `-j` accepts.
+inline constexpr int kMaxJobs = 256;
+
+// -j outside 1..kMaxJobs is a UsageError naming the range.
+void check_jobs(int jobs);
+// The checks run_sweep makes before any case (exposed for the CLI and tests).
+void check_run_target(const Job& job, const SweepOptions& options);
+
+// Runs the sweep. Every check (the -j range, the output path: absent or a cube of this job unless
+// `force`, the output directory, the lock) happens before the first case. I/O failures are
+// IoErrors (exit 3); usage problems UsageErrors (exit 2). With no journal beside the output, a
+// cube of the job resumes from the journal records embedded in it.
 // A case that throws or returns failed is recorded as failed with its message.
 SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFunction& run);
 

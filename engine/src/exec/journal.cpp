@@ -247,18 +247,97 @@ constexpr std::size_t kPendingLimit = 1u << 20;
 
 // ---------------------------------------------------------------- Journal
 
+namespace {
+// A temporary next to `path`, created exclusively and never through a link (a leftover of a dead
+// process with our pid is removed first: we hold the output's lock).
+int create_temporary(const std::filesystem::path& tmp) {
+  ::unlink(tmp.c_str());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(tmp.string() + ": cannot create the journal: " + errno_text());
+  return fd;
+}
+
+int open_journal_file(const std::filesystem::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ELOOP)
+      throw IoError(path.string() + ": is a symbolic link; refusing to follow it (a journal is a regular file)");
+    throw IoError(path.string() + ": cannot open the journal: " + errno_text());
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw IoError(path.string() + ": is not a regular file; refusing to use it as a journal");
+  }
+  return fd;
+}
+}  // namespace
+
+void Journal::rewrite(const JournalHeader& header, bool keep_damaged) {
+  // Atomically: temporary file, fsync, rename. Only the valid records are copied, byte for byte.
+  const auto tmp = std::filesystem::path(path_.string() + ".tmp-" + std::to_string(::getpid()));
+  const int fd = create_temporary(tmp);
+  try {
+    write_fully(fd, encode_header(header), tmp);
+    std::string chunk;
+    for (const auto& [from, to] : valid_spans()) {
+      for (std::uint64_t at = from; at < to;) {
+        const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(to - at, 1u << 20));
+        chunk.resize(n);
+        if (!read_fully(fd_, chunk.data(), n, at))
+          throw IoError(path_.string() + ": cannot read the journal: " + errno_text());
+        write_fully(fd, chunk, tmp);
+        at += n;
+      }
+    }
+    if (::fsync(fd) != 0) throw IoError(tmp.string() + ": cannot sync the journal: " + errno_text());
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  ::close(fd);
+  if (keep_damaged) {
+    // The damaged original stays beside it for inspection (OUT.h5.journal.damaged).
+    const std::string damaged = path_.string() + ".damaged";
+    ::unlink(damaged.c_str());
+    if (::link(path_.c_str(), damaged.c_str()) != 0) { /* best effort: the records are safe */ }
+  }
+  if (::rename(tmp.c_str(), path_.c_str()) != 0) {
+    ::unlink(tmp.c_str());
+    throw IoError(path_.string() + ": cannot replace the journal: " + errno_text());
+  }
+  ::close(fd_);
+  fd_ = open_journal_file(path_, O_RDWR);
+  index_.clear();
+  skipped_.clear();
+  records_ = 0;
+  load(true, nullptr, path_.string());
+}
+
+std::vector<std::pair<std::uint64_t, std::uint64_t>> Journal::valid_spans() const {
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> spans;
+  std::uint64_t at = begin_;
+  for (const auto& s : skipped_) {
+    if (s.from > at) spans.emplace_back(at, s.from);
+    at = s.to;
+  }
+  if (end_ > at) spans.emplace_back(at, end_);
+  return spans;
+}
+
 std::unique_ptr<Journal> Journal::open_for_append(const std::filesystem::path& path,
                                                   const JournalHeader& expected,
                                                   std::ostream& warnings) {
   std::unique_ptr<Journal> j(new Journal());
   j->path_ = path;
   j->writable_ = true;
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0) {
+  struct stat st {};
+  const bool exists = ::lstat(path.c_str(), &st) == 0;
+  if (!exists || (S_ISREG(st.st_mode) && st.st_size == 0)) {
     // Create atomically: header into a temporary file, fsync, rename.
     const auto tmp = std::filesystem::path(path.string() + ".tmp-" + std::to_string(::getpid()));
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw IoError(tmp.string() + ": cannot create the journal: " + errno_text());
+    const int fd = create_temporary(tmp);
     try {
       write_fully(fd, encode_header(expected), tmp);
     } catch (...) {
@@ -273,45 +352,20 @@ std::unique_ptr<Journal> Journal::open_for_append(const std::filesystem::path& p
       throw IoError(path.string() + ": cannot create the journal: " + errno_text());
     }
   }
-  j->fd_ = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
-  if (j->fd_ < 0) throw IoError(path.string() + ": cannot open the journal: " + errno_text());
+  j->fd_ = open_journal_file(path, O_RDWR);
   j->load(true, &warnings, path.string());
+  if (!j->skipped_.empty()) {
+    // Damage in the middle: the valid records on both sides are kept, the journal is rewritten
+    // without the damaged bytes (the original kept as OUT.h5.journal.damaged).
+    j->rewrite(j->header_, true);
+  }
   if (j->header_.job_sha256 != expected.job_sha256 ||
       j->header_.plan_fingerprint != expected.plan_fingerprint) {
     // The job was edited (a range extended, a value added, units respelled) or re-sharded.
     // Records are keyed by the physical case id, so they stay valid: carry them over, byte for
-    // byte, behind this job's header (atomically: temporary file, fsync, rename), and resume.
+    // byte, behind this job's header, and resume.
     const std::size_t reused = j->index_.size();
-    const auto tmp = std::filesystem::path(path.string() + ".tmp-" + std::to_string(::getpid()));
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw IoError(tmp.string() + ": cannot create the journal: " + errno_text());
-    try {
-      write_fully(fd, encode_header(expected), tmp);
-      std::string chunk;
-      for (std::uint64_t at = j->begin_; at < j->end_;) {
-        const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(j->end_ - at, 1u << 20));
-        chunk.resize(n);
-        if (!read_fully(j->fd_, chunk.data(), n, at))
-          throw IoError(path.string() + ": cannot read the journal: " + errno_text());
-        write_fully(fd, chunk, tmp);
-        at += n;
-      }
-      if (::fsync(fd) != 0) throw IoError(tmp.string() + ": cannot sync the journal: " + errno_text());
-    } catch (...) {
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw;
-    }
-    ::close(fd);
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-      ::unlink(tmp.c_str());
-      throw IoError(path.string() + ": cannot replace the journal: " + errno_text());
-    }
-    ::close(j->fd_);
-    j->fd_ = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
-    if (j->fd_ < 0) throw IoError(path.string() + ": cannot open the journal: " + errno_text());
-    j->index_.clear();
-    j->load(true, &warnings, path.string());
+    j->rewrite(expected, false);
     warnings << "guideway: " << path.string() << ": the job changed since this journal was started; "
              << reused << " finished cases are reused by case id\n";
   }
@@ -322,12 +376,12 @@ std::unique_ptr<Journal> Journal::open_for_append(const std::filesystem::path& p
   return j;
 }
 
-std::unique_ptr<Journal> Journal::open_read(const std::filesystem::path& path) {
+std::unique_ptr<Journal> Journal::open_read(const std::filesystem::path& path,
+                                            std::ostream* warnings) {
   std::unique_ptr<Journal> j(new Journal());
   j->path_ = path;
-  j->fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (j->fd_ < 0) throw IoError(path.string() + ": cannot open the journal: " + errno_text());
-  j->load(false, nullptr, path.string());
+  j->fd_ = open_journal_file(path, O_RDONLY);
+  j->load(false, warnings, path.string());
   return j;
 }
 
@@ -367,43 +421,73 @@ void Journal::load(bool writable, std::ostream* warnings, const std::string& lab
   const auto header_len = static_cast<std::size_t>(d.p - reinterpret_cast<const unsigned char*>(head.data()));
   const std::uint32_t stored_crc = d.u32();
   if (!d.ok || crc32(head.data(), header_len) != stored_crc)
-    throw IoError(label + ": damaged journal header");
-  std::uint64_t offset = header_len + 4;
-  begin_ = offset;
+    throw IoError(label + ": damaged journal header; move the file away to resume from the cube "
+                  "(its records are embedded there)");
+  begin_ = header_len + 4;
 
-  // Records.
+  // Records. A record that does not check (length, CRC, kind, status) is either a torn tail
+  // (nothing valid follows: an interrupted write, or the zero-filled tail a power loss leaves)
+  // or damage in the middle: then the reader resynchronises on the next valid record, keeps
+  // everything from there, and reports the skipped bytes by position.
   WindowReader reader(fd_, size);
-  while (offset < size) {
-    const std::uint64_t remaining = size - offset;
-    const char* prefix = remaining < 8 ? nullptr : reader.get(offset, 8);
-    if (prefix == nullptr) break;  // torn prefix
+  auto record_at = [&](std::uint64_t at, std::uint32_t& len, CaseRecord& r) {
+    if (size - at < 8) return false;
+    const char* prefix = reader.get(at, 8);
+    if (prefix == nullptr) return false;
     Decoder pd(prefix, 8);
-    const std::uint32_t len = pd.u32();
+    len = pd.u32();
     const std::uint32_t crc = pd.u32();
-    if (static_cast<std::uint64_t>(len) > remaining - 8) break;  // torn payload
-    const bool last = offset + 8 + len == size;
-    bool good = len > 0 && len <= kMaxPayload;
-    const char* payload = good ? reader.get(offset + 8, len) : nullptr;
-    good = good && payload != nullptr && crc32(payload, len) == crc;
+    if (len == 0 || len > kMaxPayload || static_cast<std::uint64_t>(len) > size - at - 8) return false;
+    const char* payload = reader.get(at + 8, len);
+    if (payload == nullptr || static_cast<unsigned char>(payload[0]) != kKindCase) return false;
+    if (crc32(payload, len) != crc) return false;
+    // The index needs id and status only; the rest is checked by the CRC.
+    Decoder rd(payload, len);
+    rd.u8();
+    r.case_id = rd.str();
+    const std::uint8_t status = rd.u8();
+    if (!rd.ok || (status != 1 && status != 2)) return false;
+    r.status = static_cast<CaseStatus>(status);
+    return true;
+  };
+  auto zeros_from = [&](std::uint64_t at) {
+    for (; at < size;) {
+      const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(size - at, 1u << 16));
+      const char* p = reader.get(at, n);
+      if (p == nullptr) return false;
+      for (std::size_t i = 0; i < n; ++i)
+        if (p[i] != 0) return false;
+      at += n;
+    }
+    return true;
+  };
+  std::uint64_t offset = begin_;
+  bool zero_tail = false;
+  while (offset < size) {
+    std::uint32_t len = 0;
     CaseRecord r;
-    if (good) {
-      // The index needs id and status only; the rest is checked by the CRC.
-      Decoder rd(payload, len);
-      good = rd.u8() == kKindCase;
-      r.case_id = rd.str();
-      const std::uint8_t status = rd.u8();
-      good = good && rd.ok && (status == 1 || status == 2);
-      r.status = static_cast<CaseStatus>(status);
+    if (record_at(offset, len, r)) {
+      index_[r.case_id] = Entry{r.status, offset};
+      ++records_;
+      offset += 8 + len;
+      continue;
     }
-    if (!good) {
-      if (last) break;  // a corrupt last record: treated as torn
-      throw IoError(label + ": corrupt journal record at byte " + std::to_string(offset) +
-                    " followed by more data (the file was damaged, not interrupted); "
-                    "move it away or use --fresh");
+    if (zeros_from(offset)) {
+      zero_tail = true;
+      break;
     }
-    index_[r.case_id] = Entry{r.status, offset};
-    ++records_;
-    offset += 8 + len;
+    std::uint64_t next = offset + 1;
+    std::uint32_t next_len = 0;
+    CaseRecord next_record;
+    while (next + 8 < size && !record_at(next, next_len, next_record)) ++next;
+    if (next + 8 >= size) break;  // nothing valid follows: a torn tail
+    skipped_.push_back(Skipped{offset, next});
+    if (warnings != nullptr)
+      *warnings << "warning: " << label << ": skipped " << (next - offset)
+                << " damaged bytes at byte " << offset << " to " << next
+                << " (a damaged record between valid ones); every valid record is kept and the "
+                   "damaged record's case runs again\n";
+    offset = next;
   }
   end_ = offset;
   if (end_ < size) {
@@ -412,8 +496,9 @@ void Journal::load(bool writable, std::ostream* warnings, const std::string& lab
         throw IoError(label + ": cannot truncate a torn journal record: " + errno_text());
       ::fsync(fd_);
       if (warnings != nullptr)
-        *warnings << "warning: " << label << ": dropped a torn last record (" << (size - end_)
-                  << " bytes at byte " << end_ << "); its case will run again\n";
+        *warnings << "warning: " << label << ": dropped " << (zero_tail ? "a zero-filled tail" : "a torn last record")
+                  << " (" << (size - end_) << " bytes at byte " << end_ << ")"
+                  << (zero_tail ? "" : "; its case will run again") << "\n";
     }
   }
 }
@@ -530,13 +615,72 @@ CaseRecord Journal::read_at(std::uint64_t offset) const {
   return r;
 }
 
+std::string Journal::read_raw_at(std::uint64_t offset) const {
+  flush_pending();
+  unsigned char prefix[8];
+  if (!read_fully(fd_, prefix, 8, offset))
+    throw IoError(path_.string() + ": cannot read journal record at byte " + std::to_string(offset));
+  Decoder pd(prefix, 8);
+  const std::uint32_t len = pd.u32();
+  const std::uint32_t crc = pd.u32();
+  if (len > kMaxPayload)
+    throw IoError(path_.string() + ": corrupt journal record at byte " + std::to_string(offset));
+  std::string bytes(8 + static_cast<std::size_t>(len), '\0');
+  std::memcpy(bytes.data(), prefix, 8);
+  if (!read_fully(fd_, bytes.data() + 8, len, offset + 8) || crc32(bytes.data() + 8, len) != crc)
+    throw IoError(path_.string() + ": corrupt journal record at byte " + std::to_string(offset));
+  return bytes;
+}
+
+void Journal::for_each_encoded(std::string_view records, const std::string& label,
+                               const std::function<void(std::string_view, std::string_view)>& visit) {
+  std::size_t at = 0;
+  while (at < records.size()) {
+    Decoder pd(records.data() + at, records.size() - at);
+    const std::uint32_t len = pd.u32();
+    const std::uint32_t crc = pd.u32();
+    if (!pd.ok || len == 0 || len > records.size() - at - 8 ||
+        crc32(records.data() + at + 8, len) != crc)
+      throw IoError(label + ": damaged journal record at byte " + std::to_string(at));
+    Decoder rd(records.data() + at + 8, len);
+    if (rd.u8() != kKindCase) throw IoError(label + ": damaged journal record at byte " + std::to_string(at));
+    const std::uint32_t id_len = rd.u32();
+    if (!rd.need(id_len)) throw IoError(label + ": damaged journal record at byte " + std::to_string(at));
+    const std::string_view id(reinterpret_cast<const char*>(rd.p), id_len);
+    visit(id, records.substr(at, 8 + static_cast<std::size_t>(len)));
+    at += 8 + static_cast<std::size_t>(len);
+  }
+}
+
+void Journal::create_from_records(const std::filesystem::path& path, const JournalHeader& header,
+                                  std::string_view records) {
+  for_each_encoded(records, path.string(), [](std::string_view, std::string_view) {});
+  const auto tmp = std::filesystem::path(path.string() + ".tmp-" + std::to_string(::getpid()));
+  const int fd = create_temporary(tmp);
+  try {
+    write_fully(fd, encode_header(header) + std::string(records), tmp);
+    if (::fsync(fd) != 0) throw IoError(tmp.string() + ": cannot sync the journal: " + errno_text());
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  ::close(fd);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    ::unlink(tmp.c_str());
+    throw IoError(path.string() + ": cannot create the journal: " + errno_text());
+  }
+}
+
 namespace {
 // The record framing, once: every CRC-checked payload in [begin, end), in file order;
 // visit(payload, length, offset) returns false when the payload does not decode.
-void walk_payloads(int fd, std::uint64_t begin, std::uint64_t end, const std::filesystem::path& path,
+void walk_payloads(int fd, const std::vector<std::pair<std::uint64_t, std::uint64_t>>& spans,
+                   std::uint64_t end, const std::filesystem::path& path,
                    const std::function<bool(const char*, std::uint32_t, std::uint64_t)>& visit) {
   WindowReader reader(fd, end);
-  for (std::uint64_t offset = begin; offset < end;) {
+  for (const auto& [begin, span_end] : spans)
+  for (std::uint64_t offset = begin; offset < span_end;) {
     const char* prefix = reader.get(offset, 8);
     if (prefix == nullptr) break;
     Decoder pd(prefix, 8);
@@ -549,9 +693,10 @@ void walk_payloads(int fd, std::uint64_t begin, std::uint64_t end, const std::fi
   }
 }
 
-void walk(int fd, std::uint64_t begin, std::uint64_t end, const std::filesystem::path& path,
+void walk(int fd, const std::vector<std::pair<std::uint64_t, std::uint64_t>>& spans, std::uint64_t end,
+          const std::filesystem::path& path,
           const std::function<void(const CaseRecord&, std::uint64_t)>& visit) {
-  walk_payloads(fd, begin, end, path, [&](const char* payload, std::uint32_t len, std::uint64_t offset) {
+  walk_payloads(fd, spans, end, path, [&](const char* payload, std::uint32_t len, std::uint64_t offset) {
     CaseRecord r;
     if (!decode_payload(payload, len, r)) return false;
     visit(r, offset);
@@ -562,7 +707,7 @@ void walk(int fd, std::uint64_t begin, std::uint64_t end, const std::filesystem:
 
 void Journal::for_each_record(const std::function<void(const CaseRecord&)>& visit) const {
   flush_pending();
-  walk(fd_, begin_, end_, path_, [&](const CaseRecord& r, std::uint64_t) { visit(r); });
+  walk(fd_, valid_spans(), end_, path_, [&](const CaseRecord& r, std::uint64_t) { visit(r); });
 }
 
 namespace {
@@ -632,7 +777,7 @@ Journal::RecordView Journal::view_encoded(const std::string& bytes) {
 
 void Journal::for_each_latest_view(const std::function<void(const RecordView&)>& visit) const {
   flush_pending();
-  walk_payloads(fd_, begin_, end_, path_, [&](const char* payload, std::uint32_t len, std::uint64_t offset) {
+  walk_payloads(fd_, valid_spans(), end_, path_, [&](const char* payload, std::uint32_t len, std::uint64_t offset) {
     RecordView v;
     if (!parse_view(payload, len, v)) return false;
     const auto it = index_.find(v.case_id);
@@ -643,7 +788,7 @@ void Journal::for_each_latest_view(const std::function<void(const RecordView&)>&
 
 void Journal::for_each_latest(const std::function<void(const CaseRecord&)>& visit) const {
   flush_pending();
-  walk(fd_, begin_, end_, path_, [&](const CaseRecord& r, std::uint64_t offset) {
+  walk(fd_, valid_spans(), end_, path_, [&](const CaseRecord& r, std::uint64_t offset) {
     const Entry* e = find(r.case_id);
     if (e != nullptr && e->offset == offset) visit(r);
   });
@@ -659,18 +804,38 @@ std::filesystem::path lock_path_for(const std::filesystem::path& output) {
   return output.string() + ".lock";
 }
 
-OutputLock::OutputLock(const std::filesystem::path& output) {
-  const auto path = lock_path_for(output);
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw IoError(path.string() + ": cannot create the lock file: " + errno_text());
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    char buf[32] = {};
-    const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
-    std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "?";
-    while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+OutputLock::OutputLock(const std::filesystem::path& output) : path_(lock_path_for(output)) {
+  for (int attempt = 0;; ++attempt) {
+    // Never through a link (O_NOFOLLOW): a planted OUT.lock -> file must not get our pid.
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      if (errno == ELOOP)
+        throw IoError(path_.string() + ": is a symbolic link; refusing to follow it (remove it: "
+                      "guideway creates its own lock file)");
+      throw IoError(path_.string() + ": cannot create the lock file: " + errno_text());
+    }
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      fd_ = -1;
+      throw IoError(path_.string() + ": is not a regular file; refusing to use it as the lock");
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char buf[32] = {};
+      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+      std::string pid = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "?";
+      while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+      ::close(fd_);
+      fd_ = -1;
+      throw IoError("another guideway run holds " + path_.string() + " (pid " + pid + ")");
+    }
+    // The holder before us removes the file when it finishes: the lock is ours only if the
+    // path still names the file we locked.
+    struct stat now {};
+    if (::lstat(path_.c_str(), &now) == 0 && now.st_ino == st.st_ino && now.st_dev == st.st_dev) break;
     ::close(fd_);
     fd_ = -1;
-    throw IoError("another guideway run holds " + path.string() + " (pid " + pid + ")");
+    if (attempt >= 100) throw IoError(path_.string() + ": the lock file keeps changing; is another run starting?");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
@@ -680,6 +845,8 @@ OutputLock::OutputLock(const std::filesystem::path& output) {
 
 OutputLock::~OutputLock() {
   if (fd_ >= 0) {
+    // No lock file after a clean exit: removed while still held (a waiting run re-checks).
+    ::unlink(path_.c_str());
     ::flock(fd_, LOCK_UN);
     ::close(fd_);
   }

@@ -2,10 +2,13 @@
 // journal each result as it completes, assemble the cube in plan order.
 #include "guideway/sweep.h"
 
+#include <fcntl.h>
 #include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_pipeline.h>
 #include <oneapi/tbb/task_arena.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -134,16 +137,14 @@ void prepare_output_dir(const std::filesystem::path& output) {
 
 // Temporary cubes/journals of a run killed while writing them (OUT.h5.tmp-<pid>,
 // OUT.h5.journal.tmp-<pid>). We hold the output's lock, so no live run owns them.
-void remove_stale_temporaries(const std::filesystem::path& output) {
-  const auto dir = output.parent_path().empty() ? std::filesystem::path(".") : output.parent_path();
-  const std::string cube_prefix = output.filename().string() + ".tmp-";
-  const std::string journal_prefix = output.filename().string() + ".journal.tmp-";
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(cube_prefix, 0) == 0 || name.rfind(journal_prefix, 0) == 0)
-      std::filesystem::remove(entry.path(), ec);
-  }
+// The names are only removed (unlink), never opened, so a planted link is harmless.
+bool is_journal_file(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return false;
+  char magic[8] = {};
+  const bool ok = ::pread(fd, magic, sizeof magic, 0) == 8 && std::string(magic, 8) == "GWJOURNL";
+  ::close(fd);
+  return ok;
 }
 
 // What a worker hands the writer: the record already encoded. The result itself is freed by the
@@ -171,36 +172,80 @@ CaseRecord record_of(const std::string& id, CaseResult&& r) {
 }  // namespace
 
 namespace {
+void remove_stale_temporaries(const std::filesystem::path& output) {
+  const auto dir = output.parent_path().empty() ? std::filesystem::path(".") : output.parent_path();
+  const std::string cube_prefix = output.filename().string() + ".tmp-";
+  const std::string journal_prefix = output.filename().string() + ".journal.tmp-";
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    for (const auto& prefix : {cube_prefix, journal_prefix}) {
+      if (name.rfind(prefix, 0) != 0) continue;
+      const std::string pid = name.substr(prefix.size());
+      if (!pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos)
+        ::unlink(entry.path().c_str());
+    }
+  }
+}
+
 // A cube already assembled from exactly this journal for exactly this job text (so nothing to
-// do on a resume of a finished run). Anything unreadable or different means: rebuild it.
-bool cube_is_current(const Job& job, const Journal& journal, const std::filesystem::path& output) {
+// do on a resume of a finished run), and intact: every dataset is read and checked. Anything
+// unreadable, damaged or different means: rebuild it from the journal.
+bool cube_is_current(const Job& job, const Journal& journal, const std::filesystem::path& output,
+                     std::ostream& log) {
   std::error_code ec;
   if (!std::filesystem::exists(output, ec)) return false;
   try {
-    const h5::Node file = h5::open_file_read(output);
-    return file.has_attr("job_sha256") && file.attr_string("job_sha256") == job.sha256 &&
-           file.has_attr("journal_end") &&
-           file.attr_string("journal_end") == std::to_string(journal.end_offset());
-  } catch (const std::exception&) {
+    {
+      const h5::Node file = h5::open_file_read(output);
+      if (!(file.has_attr("job_sha256") && file.attr_string("job_sha256") == job.sha256 &&
+            file.has_attr("journal_end") &&
+            file.attr_string("journal_end") == std::to_string(journal.end_offset())))
+        return false;
+    }
+    (void)read_cube(output);
+    return true;
+  } catch (const std::exception& e) {
+    log << "warning: " << e.what() << "; rebuilding " << output.string() << " from its journal\n";
     return false;
   }
 }
 }  // namespace
 
+void check_jobs(int jobs) {
+  if (jobs < 1 || jobs > kMaxJobs)
+    throw UsageError("-j: expected a number of worker threads from 1 to " + std::to_string(kMaxJobs) +
+                     ", got " + std::to_string(jobs));
+}
+
+void check_run_target(const Job& job, const SweepOptions& options) {
+  check_jobs(options.jobs);
+  check_output_target(options.output, job.name, options.force, "run");
+  struct stat st {};
+  const auto journal = journal_path_for(options.output);
+  if (::lstat(journal.c_str(), &st) == 0 && (!S_ISREG(st.st_mode) || (st.st_size > 0 && !is_journal_file(journal))))
+    throw UsageError("run: " + journal.string() +
+                     " exists and is not a guideway journal; refusing to use or replace it "
+                     "(move it away, or choose another -o)");
+}
+
 SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFunction& run) {
   std::ostream& log = options.log != nullptr ? *options.log : std::cerr;
-  if (options.jobs < 1) throw UsageError("-j: expected at least 1 worker, got " + std::to_string(options.jobs));
   const std::filesystem::path output = options.output;
+  check_run_target(job, options);
   prepare_output_dir(output);
   OutputLock lock(output);
+  check_run_target(job, options);  // again under the lock: nothing changed it meanwhile
   remove_stale_temporaries(output);
   const auto journal_file = journal_path_for(output);
   if (options.fresh) {
-    std::error_code ec;
-    std::filesystem::remove(journal_file, ec);
-    std::filesystem::remove(output, ec);
+    ::unlink(journal_file.c_str());
+    ::unlink(output.c_str());
   }
 
+  // TBB's own limit would otherwise cap (and warn about) -j above the machine's threads.
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
+                                  static_cast<std::size_t>(options.jobs));
   tbb::task_arena arena(options.jobs);
   Plan plan;
   arena.execute([&] { plan = make_plan(job, options.shard); });
@@ -208,6 +253,30 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
   header.job_sha256 = job.sha256;
   header.plan_fingerprint = plan_fingerprint(plan);
   header.planned_cases = plan.owned_cells();
+  {
+    // No journal but a cube of this job (copied alone, or merged): resume from the records the
+    // cube embeds. A damaged cube is refused with its path, never used.
+    struct stat st {};
+    bool same_job = false;
+    if (::lstat(journal_file.c_str(), &st) != 0 &&
+        !describe_existing_output(output, job.name, same_job).empty() && same_job) {
+      Cube existing;
+      try {
+        existing = read_cube(output);
+      } catch (const IoError& e) {
+        throw IoError(std::string(e.what()) + "; cannot resume from this cube (move it away, or "
+                      "use --fresh to start over)");
+      }
+      if (!existing.journal_records.empty()) {
+        Journal::create_from_records(journal_file, header, existing.journal_records);
+        log << "guideway: " << output.string() << ": no journal; resuming from the "
+            << "records embedded in the cube\n";
+      } else {
+        log << "warning: " << output.string() << " has no embedded journal (an older engine wrote "
+            << "it); its cases run again\n";
+      }
+    }
+  }
   auto journal = Journal::open_for_append(journal_file, header, log);
 
   // What to compute: owned cells whose id is not finished (nor failed, unless retried), each id once.
@@ -237,7 +306,7 @@ SweepSummary run_sweep(const Job& job, const SweepOptions& options, const CaseFu
 
   // The cube is filled as results arrive (after the records of earlier runs), so a finished run
   // writes it without a second pass over the journal. Nothing to do and a current cube: keep it.
-  const bool keep_cube = todo.empty() && cube_is_current(job, *journal, output);
+  const bool keep_cube = todo.empty() && cube_is_current(job, *journal, output, log);
   std::optional<CubeBuilder> builder;
   if (!keep_cube) {
     builder.emplace(job, plan, options.catalogue);

@@ -2,6 +2,7 @@
 // dimension scales, reading back, and merging of shard parts.
 #include "guideway/cube.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -332,6 +333,16 @@ Cube CubeBuilder::finish(const Journal& journal) {
   cube.attrs["study"] = job.study;
   cube.attrs["solver"] = job.solver;
   cube.attrs["journal_end"] = std::to_string(journal.end_offset());
+  // The latest record of every id in plan order (deterministic for any -j or merge).
+  {
+    std::unordered_map<std::string_view, bool> seen;
+    for (std::size_t i = 0; i < cells_; ++i) {
+      if (!plan_->shard.owns(i)) continue;
+      const std::string& id = plan_->ids[i];
+      if (!seen.emplace(id, true).second) continue;
+      if (const Journal::Entry* e = journal.find(id)) cube.journal_records += journal.read_raw_at(e->offset);
+    }
+  }
   if (plan_->shard.partial())
     cube.attrs["shard"] = std::to_string(plan_->shard.index) + "/" + std::to_string(plan_->shard.count);
   return cube;
@@ -354,8 +365,7 @@ std::vector<std::int64_t> iota64(std::size_t n, std::int64_t first) {
   return v;
 }
 
-void write_cube_file(const Cube& cube, const std::filesystem::path& path) {
-  h5::Node file = h5::create_file(path);
+void write_cube_contents(const h5::Node& file, const Cube& cube) {
   const std::vector<std::size_t> shape = cube.shape();
 
   std::vector<h5::Node> scales;
@@ -461,29 +471,97 @@ void write_cube_file(const Cube& cube, const std::filesystem::path& path) {
     }
   }
 
+  if (!cube.journal_records.empty()) {
+    h5::Node group = file.create_group("guideway");
+    const std::vector<std::uint8_t> bytes(cube.journal_records.begin(), cube.journal_records.end());
+    h5::Node d = group.write_uint8("journal_records", {bytes.size()}, bytes);
+    d.make_scale("journal_records");
+    d.set_attr("long_name", std::string("journal records of the cube's cases (docs/cube-format.md)"));
+    d.set_attr("units", std::string("1"));
+  }
+
   file.set_attr("guideway_format", std::int64_t{1});
   for (const auto& [k, v] : cube.attrs) file.set_attr(k, v);
   file.set_attr("guideway_dims", join(dim_names));
   file.set_attr("guideway_outputs", join(output_names));
 }
 
+void write_cube_file(const Cube& cube, const std::filesystem::path& path) {
+  h5::Node file = h5::create_file(path);
+  write_cube_contents(file, cube);  // every dataset and group handle is closed when this returns
+  h5::close_file(file);             // flush and close, checked (disk full is reported here)
+}
+
 }  // namespace
 
 void write_cube(const Cube& cube, const std::filesystem::path& path) {
   const std::filesystem::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
+  // A leftover of a dead process that had our pid (or a planted link): removed, never followed;
+  // the file is then created with O_EXCL semantics (h5::create_file).
+  ::unlink(tmp.c_str());
   try {
-    write_cube_file(cube, tmp);  // every handle is closed when this returns
+    write_cube_file(cube, tmp);
   } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
+    h5::close_all_open_objects();  // no HDF5 file open at library shutdown
+    ::unlink(tmp.c_str());
     throw;
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
-    std::filesystem::remove(tmp, ec);
+    ::unlink(tmp.c_str());
     throw IoError(path.string() + ": cannot move the finished cube into place: " + ec.message());
   }
+}
+
+// ---------------------------------------------------------------- output safety
+
+std::string describe_existing_output(const std::filesystem::path& path, const std::string& job_name,
+                                     bool& same_job) {
+  same_job = false;
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return "";
+  if (S_ISLNK(st.st_mode)) return "a symbolic link";
+  if (S_ISDIR(st.st_mode)) return "a directory";
+  if (!S_ISREG(st.st_mode)) return "not a regular file";
+  h5::silence_library_errors();
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return "not an HDF5 file";
+  }
+  try {
+    const h5::Node file = h5::open_file_read(path);
+    if (!file.has_attr("guideway_format") || !file.has_attr("job_name"))
+      return "an HDF5 file that is not a guideway cube";
+    const std::string name = file.attr_string("job_name");
+    if (name == job_name) {
+      same_job = true;
+      return "a cube of job '" + name + "'";
+    }
+    return "a cube of another job ('" + name + "')";
+  } catch (const IoError&) {
+    return "an unreadable HDF5 file";
+  }
+}
+
+void check_output_target(const std::filesystem::path& output, const std::string& job_name,
+                         bool force, const std::string& command) {
+  bool same_job = false;
+  const std::string what = describe_existing_output(output, job_name, same_job);
+  if (what.empty() || same_job) return;
+  struct stat st {};
+  ::lstat(output.c_str(), &st);
+  if (S_ISDIR(st.st_mode))
+    throw UsageError(command + ": output " + output.string() +
+                     " is a directory; give the cube's file name (e.g. -o " +
+                     (output / (job_name + ".h5")).string() + ")");
+  if (!S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode))
+    throw UsageError(command + ": output " + output.string() + " is " + what +
+                     "; refusing to replace it");
+  if (force) return;
+  throw UsageError(command + ": output " + output.string() + " exists and is " + what +
+                   "; refusing to replace it with a cube of job '" + job_name +
+                   "' (choose another -o, or add --force to replace it)");
 }
 
 // ---------------------------------------------------------------- reading
@@ -542,6 +620,10 @@ Cube read_cube(const std::filesystem::path& path) {
   cube.case_id = file.open_dataset("case_id").read_strings();
   cube.error = file.open_dataset("error").read_strings();
   cube.solver_used = file.open_dataset("solver_used").read_strings();
+  if (file.has_child("guideway")) {
+    const std::vector<std::uint8_t> bytes = file.open_group("guideway").open_dataset("journal_records").read_uint8();
+    cube.journal_records.assign(bytes.begin(), bytes.end());
+  }
   if (file.has_child("histories")) {
     h5::Node group = file.open_group("histories");
     cube.sample = group.open_dataset("sample").shape().front();
@@ -656,6 +738,23 @@ Cube merge_cubes(const std::vector<Cube>& parts, const std::vector<std::string>&
     }
     if (owners == 0) missing.insert(merged.case_id[i]);
     if (owners > 1) duplicated.insert(merged.case_id[i]);
+  }
+  // The embedded journal: the winning part's record of each id, in plan order.
+  {
+    std::vector<std::unordered_map<std::string_view, std::string_view>> records(parts.size());
+    for (std::size_t p = 0; p < parts.size(); ++p)
+      Journal::for_each_encoded(parts[p].journal_records, part_names[p],
+                                [&](std::string_view id, std::string_view bytes) { records[p][id] = bytes; });
+    std::unordered_map<std::string_view, bool> seen;
+    for (std::size_t i = 0; i < cells; ++i) {
+      if (!seen.emplace(merged.case_id[i], true).second) continue;
+      for (std::size_t p = 0; p < parts.size(); ++p) {
+        if (parts[p].status[i] == 0) continue;
+        if (auto it = records[p].find(merged.case_id[i]); it != records[p].end())
+          merged.journal_records += it->second;
+        break;
+      }
+    }
   }
   report.missing.assign(missing.begin(), missing.end());
   report.duplicated.assign(duplicated.begin(), duplicated.end());

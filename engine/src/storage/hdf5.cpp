@@ -3,15 +3,44 @@
 
 #include <hdf5_hl.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstring>
 #include <mutex>
 
 #include "guideway/errors.h"
+#include "guideway/sha256.h"
 
 namespace guideway::h5 {
 
 void silence_library_errors() {
   static std::once_flag once;
   std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+std::string library_error_text() {
+  struct Walk {
+    std::string innermost, minor;
+  } walk;
+  // Downward: the API call first, its innermost cause last; the innermost says what happened
+  // ("file write failed: ... errno = 28, error message = 'No space left on device'").
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        auto* w = static_cast<Walk*>(data);
+        if (e->desc != nullptr && e->desc[0] != '\0') w->innermost = e->desc;
+        char msg[256] = {};
+        H5E_type_t type;
+        if (H5Eget_msg(e->min_num, &type, msg, sizeof msg) > 0) w->minor = msg;
+        return 0;
+      },
+      &walk);
+  H5Eclear2(H5E_DEFAULT);
+  std::string out = walk.innermost;
+  if (!walk.minor.empty() && out.find(walk.minor) == std::string::npos)
+    out += out.empty() ? walk.minor : " (" + walk.minor + ")";
+  std::replace(out.begin(), out.end(), '\n', ' ');
+  return out;
 }
 
 void Handle::reset() {
@@ -59,7 +88,8 @@ Handle group_create_plist() {
 void Node::fail(const std::string& what) const {
   std::string where = file_;
   if (!path_.empty() && path_ != "/") where += ": " + path_;
-  throw IoError(where + ": " + what);
+  const std::string cause = library_error_text();
+  throw IoError(where + ": " + what + (cause.empty() ? "" : ": HDF5: " + cause));
 }
 
 std::string Node::child_path(const std::string& name) const {
@@ -182,12 +212,38 @@ Node Node::open_dataset(const std::string& name) const {
   return Node(std::move(d), file_, child_path(name));
 }
 
+namespace {
+// Chunks of at most ~1 MiB: the whole dataset when small, else the leading axes cut down.
+std::vector<hsize_t> chunk_dims(const std::vector<std::size_t>& dims, std::size_t element_size) {
+  constexpr std::size_t kChunkBytes = 1u << 20;
+  std::vector<hsize_t> c(dims.begin(), dims.end());
+  auto bytes = [&] {
+    std::size_t n = element_size;
+    for (auto d : c) n *= static_cast<std::size_t>(d);
+    return n;
+  };
+  for (std::size_t axis = 0; axis < c.size() && bytes() > kChunkBytes; ++axis)
+    while (c[axis] > 1 && bytes() > kChunkBytes) c[axis] = (c[axis] + 1) / 2;
+  return c;
+}
+}  // namespace
+
 Node Node::create_dataset(const std::string& name, const std::vector<std::size_t>& dims,
-                          hid_t type) const {
+                          hid_t type, std::size_t element_size) const {
   Handle space = make_space(dims);
   if (!space.valid()) fail("cannot create dataspace for '" + name + "'");
   Handle dcpl = own_plist(H5Pcreate(H5P_DATASET_CREATE));
-  if (dcpl.valid()) H5Pset_attr_creation_order(dcpl.id(), H5P_CRT_ORDER_TRACKED);
+  if (!dcpl.valid()) fail("cannot create dataset properties for '" + name + "'");
+  H5Pset_attr_creation_order(dcpl.id(), H5P_CRT_ORDER_TRACKED);
+  // Fletcher-32 needs chunked storage, which needs a non-empty, non-scalar shape; HDF5 applies
+  // no filter to variable-length strings (their digest alone covers them).
+  const bool chunkable = H5Tis_variable_str(type) <= 0 && !dims.empty() && std::none_of(dims.begin(), dims.end(), [](std::size_t d) { return d == 0; });
+  if (chunkable) {
+    const std::vector<hsize_t> c = chunk_dims(dims, element_size);
+    if (H5Pset_chunk(dcpl.id(), static_cast<int>(c.size()), c.data()) < 0 ||
+        H5Pset_fletcher32(dcpl.id()) < 0)
+      fail("cannot set up checksummed chunks for '" + name + "'");
+  }
   Handle d(H5Dcreate2(id(), name.c_str(), type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
            H5Dclose);
   if (!d.valid()) fail("cannot create dataset '" + name + "'");
@@ -199,27 +255,61 @@ void Node::write_all(hid_t type, const void* data, const char* what) const {
     fail(std::string("cannot write ") + what);
 }
 
+namespace {
+static_assert(std::endian::native == std::endian::little,
+              "digests hash the in-memory bytes of little-endian numbers");
+
+template <class T>
+std::string digest_of(const std::vector<T>& data) {
+  return sha256_hex(std::string_view(reinterpret_cast<const char*>(data.data()), data.size() * sizeof(T)));
+}
+
+std::string digest_of_strings(const std::vector<std::string>& data) {
+  Sha256 h;
+  for (const auto& s : data) {
+    h.update(s);
+    h.update(std::string_view("\0", 1));
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (auto b : h.digest()) {
+    out += kHex[b >> 4];
+    out += kHex[b & 15];
+  }
+  return out;
+}
+}  // namespace
+
+void Node::check_digest(const std::string& digest) const {
+  if (!has_attr(kDigestAttribute)) return;  // cubes of engines before the digests
+  if (attr_string(kDigestAttribute) != digest)
+    fail("damaged data: the values do not match their SHA-256 (guideway_sha256)");
+}
+
 Node Node::write_doubles(const std::string& name, const std::vector<std::size_t>& dims,
                          const std::vector<double>& data) const {
   if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
-  Node d = create_dataset(name, dims, H5T_IEEE_F64LE);
+  Node d = create_dataset(name, dims, H5T_IEEE_F64LE, 8);
   if (!data.empty()) d.write_all(H5T_NATIVE_DOUBLE, data.data(), "float64 data");
+  d.set_attr(kDigestAttribute, digest_of(data));
   return d;
 }
 
 Node Node::write_int64(const std::string& name, const std::vector<std::size_t>& dims,
                        const std::vector<std::int64_t>& data) const {
   if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
-  Node d = create_dataset(name, dims, H5T_STD_I64LE);
+  Node d = create_dataset(name, dims, H5T_STD_I64LE, 8);
   if (!data.empty()) d.write_all(H5T_NATIVE_INT64, data.data(), "int64 data");
+  d.set_attr(kDigestAttribute, digest_of(data));
   return d;
 }
 
 Node Node::write_uint8(const std::string& name, const std::vector<std::size_t>& dims,
                        const std::vector<std::uint8_t>& data) const {
   if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
-  Node d = create_dataset(name, dims, H5T_STD_U8LE);
+  Node d = create_dataset(name, dims, H5T_STD_U8LE, 1);
   if (!data.empty()) d.write_all(H5T_NATIVE_UINT8, data.data(), "uint8 data");
+  d.set_attr(kDigestAttribute, digest_of(data));
   return d;
 }
 
@@ -227,11 +317,12 @@ Node Node::write_strings(const std::string& name, const std::vector<std::size_t>
                          const std::vector<std::string>& data) const {
   if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
   Handle type = vlen_string_type();
-  Node d = create_dataset(name, dims, type.id());
+  Node d = create_dataset(name, dims, type.id(), sizeof(char*));
   std::vector<const char*> ptrs;
   ptrs.reserve(data.size());
   for (const auto& s : data) ptrs.push_back(s.c_str());
   if (!ptrs.empty()) d.write_all(type.id(), ptrs.data(), "string data");
+  d.set_attr(kDigestAttribute, digest_of_strings(data));
   return d;
 }
 
@@ -269,6 +360,14 @@ std::vector<double> Node::read_doubles() const {
   std::vector<double> out(npoints(*this));
   if (!out.empty() && H5Dread(id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail("cannot read float64 data");
+  if (has_attr(kDigestAttribute)) {
+    // The digest covers the values as written (float64, or int64 for integer datasets).
+    if (element_kind() == ElementKind::Float64) {
+      check_digest(digest_of(out));
+    } else {
+      check_digest(digest_of(read_int64()));
+    }
+  }
   return out;
 }
 
@@ -276,6 +375,7 @@ std::vector<std::int64_t> Node::read_int64() const {
   std::vector<std::int64_t> out(npoints(*this));
   if (!out.empty() && H5Dread(id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail("cannot read integer data");
+  check_digest(digest_of(out));
   return out;
 }
 
@@ -283,6 +383,7 @@ std::vector<std::uint8_t> Node::read_uint8() const {
   std::vector<std::uint8_t> out(npoints(*this));
   if (!out.empty() && H5Dread(id(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail("cannot read uint8 data");
+  check_digest(digest_of(out));
   return out;
 }
 
@@ -296,11 +397,15 @@ std::vector<std::string> Node::read_strings() const {
   if (H5Tis_variable_str(ftype.id()) > 0) {
     Handle mtype = vlen_string_type();
     std::vector<char*> ptrs(n, nullptr);
-    if (H5Dread(id(), mtype.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
+    if (H5Dread(id(), mtype.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) {
+      for (char* p : ptrs) H5free_memory(p);  // whatever a failed read allocated (free(NULL) is fine)
       fail("cannot read string data");
-    for (char* p : ptrs) out.emplace_back(p != nullptr ? p : "");
-    Handle space = own_space(H5Dget_space(id()));
-    H5Dvlen_reclaim(mtype.id(), space.id(), H5P_DEFAULT, ptrs.data());
+    }
+    for (char* p : ptrs) {
+      out.emplace_back(p != nullptr ? p : "");
+      H5free_memory(p);
+    }
+    check_digest(digest_of_strings(out));
     return out;
   }
   const std::size_t size = H5Tget_size(ftype.id());
@@ -314,6 +419,7 @@ std::vector<std::string> Node::read_strings() const {
     while (!s.empty() && s.back() == '\0') s.pop_back();
     out.push_back(std::move(s));
   }
+  check_digest(digest_of_strings(out));
   return out;
 }
 
@@ -328,21 +434,70 @@ void Node::attach_scale(const Node& scale, unsigned axis) const {
 
 // ---------------------------------------------------------------- files
 
+namespace {
+Handle strong_close_fapl() {
+  Handle fapl = own_plist(H5Pcreate(H5P_FILE_ACCESS));
+  if (fapl.valid()) H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG);
+  return fapl;
+}
+}  // namespace
+
 Node create_file(const std::filesystem::path& path) {
   silence_library_errors();
   Handle fcpl = own_plist(H5Pcreate(H5P_FILE_CREATE));
   if (fcpl.valid())
     H5Pset_link_creation_order(fcpl.id(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), H5P_DEFAULT), H5Fclose);
-  if (!f.valid()) throw IoError(path.string() + ": cannot create HDF5 file");
+  Handle fapl = strong_close_fapl();
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.id(), fapl.id()), H5Fclose);
+  if (!f.valid()) {
+    const std::string cause = library_error_text();
+    throw IoError(path.string() + ": cannot create HDF5 file" + (cause.empty() ? "" : ": HDF5: " + cause));
+  }
   return Node(std::move(f), path.string(), "/");
 }
 
 Node open_file_read(const std::filesystem::path& path) {
   silence_library_errors();
-  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!f.valid()) throw IoError(path.string() + ": cannot open as an HDF5 file");
+  Handle fapl = strong_close_fapl();
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id()), H5Fclose);
+  if (!f.valid()) {
+    const std::string cause = library_error_text();
+    throw IoError(path.string() + ": cannot open as an HDF5 file" + (cause.empty() ? "" : ": HDF5: " + cause));
+  }
   return Node(std::move(f), path.string(), "/");
+}
+
+void close_file(Node& file) {
+  if (!file.handle_.valid()) return;
+  const hid_t id = file.handle_.release();
+  const bool flushed = H5Fflush(id, H5F_SCOPE_LOCAL) >= 0;
+  std::string cause = flushed ? "" : library_error_text();
+  const bool closed = H5Fclose(id) >= 0;
+  if (!closed && cause.empty()) cause = library_error_text();
+  if (!flushed || !closed) {
+    close_all_open_objects();  // nothing left open for the library's atexit flush
+    throw IoError(file.file() + ": cannot write the file" + (cause.empty() ? "" : ": HDF5: " + cause));
+  }
+}
+
+std::size_t close_all_open_objects() {
+  const ssize_t n = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
+  if (n <= 0) return 0;
+  std::vector<hid_t> ids(static_cast<std::size_t>(n));
+  const ssize_t got = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_ALL, ids.size(), ids.data());
+  for (ssize_t i = 0; i < got; ++i) {
+    const hid_t id = ids[static_cast<std::size_t>(i)];
+    switch (H5Iget_type(id)) {
+      case H5I_FILE: H5Fclose(id); break;
+      case H5I_GROUP: H5Gclose(id); break;
+      case H5I_DATASET: H5Dclose(id); break;
+      case H5I_ATTR: H5Aclose(id); break;
+      case H5I_DATATYPE: H5Tclose(id); break;
+      default: break;
+    }
+  }
+  H5Eclear2(H5E_DEFAULT);
+  return static_cast<std::size_t>(got);
 }
 
 }  // namespace guideway::h5
