@@ -254,6 +254,26 @@ def _job_order(members: List[str], job: dict) -> List[str]:
     return sorted(members)
 
 
+def verify_seal(path: str) -> bool:
+    """Checks the whole-file seal the engine writes into a cube's 512-byte HDF5 user block
+    (docs/cube-format.md "Integrity"): "GUIDEWAY-CUBE 1", job, size and the SHA-256 of every byte
+    after the block. Raises CubeError naming the file when it does not match; returns False for a
+    file without a seal (written by an older engine), True when the seal checks."""
+    import hashlib
+    with open(path, "rb") as fh:
+        block = fh.read(512)
+        if not block.startswith(b"GUIDEWAY-CUBE 1\n"):
+            return False
+        fields = dict(line.split(" ", 1) for line in block.split(b"\0", 1)[0].decode("utf-8", "replace")
+                      .splitlines()[1:] if " " in line)
+        digest = hashlib.sha256()
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(chunk)
+    if fields.get("size") != str(os.path.getsize(path)) or fields.get("sha256") != digest.hexdigest():
+        raise CubeError(f"{path}: damaged file: its bytes do not match the SHA-256 sealed in it")
+    return True
+
+
 def format_number(v: float, digits: int = 4) -> str:
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return "nan"
@@ -284,6 +304,7 @@ class Cube:
     def open(cls, path: str) -> "Cube":
         if not os.path.exists(path):
             raise CubeError(f"{path}: no such file")
+        verify_seal(path)
         try:
             f = h5py.File(path, "r")
         except OSError as e:

@@ -133,9 +133,24 @@ class Node {
   std::string path_;
 };
 
+// Whole-file seal (docs/cube-format.md "Integrity"): cubes are created with a 512-byte HDF5 user
+// block, which the library and every HDF5 reader skip. After the file is closed, `seal_file`
+// writes into it "GUIDEWAY-CUBE 1", the job name, the file size and the SHA-256 of every byte
+// after the block. `open_file_read` checks a sealed file before the HDF5 library parses any of
+// it, so a damaged cube is refused with its path (the library itself can crash or loop on
+// damaged structures). A file with a user block but no valid seal is refused as damaged.
+inline constexpr std::size_t kUserBlock = 512;
+struct Seal {
+  bool present = false;  // the block holds a well-formed seal
+  std::string job_name;
+  bool intact = false;   // and the bytes after it match
+};
+Seal read_seal(const std::filesystem::path& path, bool verify);
+void seal_file(const std::filesystem::path& path, const std::string& job_name);
+
 // A new file (the path must not exist: H5F_ACC_EXCL, so a planted file or symbolic link is never
 // written through), or an existing file opened read-only. Files close with H5F_CLOSE_STRONG.
-Node create_file(const std::filesystem::path& path);
+Node create_file(const std::filesystem::path& path, bool with_user_block = true);
 Node open_file_read(const std::filesystem::path& path);
 // Flushes and closes a file node, checking both (disk full is reported here, not lost in a
 // destructor). Afterwards the node is empty.

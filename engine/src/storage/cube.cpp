@@ -490,6 +490,8 @@ void write_cube_file(const Cube& cube, const std::filesystem::path& path) {
   h5::Node file = h5::create_file(path);
   write_cube_contents(file, cube);  // every dataset and group handle is closed when this returns
   h5::close_file(file);             // flush and close, checked (disk full is reported here)
+  const auto name = cube.attrs.find("job_name");
+  h5::seal_file(path, name == cube.attrs.end() ? std::string() : name->second);
 }
 
 }  // namespace
@@ -525,6 +527,13 @@ std::string describe_existing_output(const std::filesystem::path& path, const st
   if (S_ISDIR(st.st_mode)) return "a directory";
   if (!S_ISREG(st.st_mode)) return "not a regular file";
   h5::silence_library_errors();
+  // A sealed cube names its job in the seal, readable even when the rest is damaged (so a
+  // damaged cube of this job is rebuilt from its journal, not refused as foreign).
+  if (const h5::Seal seal = h5::read_seal(path, false); seal.present) {
+    same_job = seal.job_name == job_name;
+    return same_job ? "a cube of job '" + seal.job_name + "'"
+                    : "a cube of another job ('" + seal.job_name + "')";
+  }
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     H5Eclear2(H5E_DEFAULT);
     return "not an HDF5 file";

@@ -1,7 +1,10 @@
 // Checked RAII wrapper over the HDF5 C API (hdf5.h).
 #include "guideway/hdf5.h"
 
+#include <fcntl.h>
 #include <hdf5_hl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -15,7 +18,12 @@ namespace guideway::h5 {
 
 void silence_library_errors() {
   static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  std::call_once(once, [] {
+    // Every file is closed by its owner (RAII, checked). The library's own atexit shutdown would
+    // try again to flush a file whose close failed (disk full) and crash: switch it off.
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  });
 }
 
 std::string library_error_text() {
@@ -37,6 +45,15 @@ std::string library_error_text() {
       &walk);
   H5Eclear2(H5E_DEFAULT);
   std::string out = walk.innermost;
+  // POSIX failures carry a long record ("file write failed: time = ..., errno = 28, error
+  // message = 'No space left on device', ..."): keep what failed and the system's words.
+  if (const auto at = out.find("error message = '"); at != std::string::npos) {
+    const auto from = at + 17;
+    const auto to = out.find('\'', from);
+    const auto colon = out.find(':');
+    out = (colon != std::string::npos && colon < at ? out.substr(0, colon) + ": " : std::string()) +
+          out.substr(from, to == std::string::npos ? std::string::npos : to - from);
+  }
   if (!walk.minor.empty() && out.find(walk.minor) == std::string::npos)
     out += out.empty() ? walk.minor : " (" + walk.minor + ")";
   std::replace(out.begin(), out.end(), '\n', ' ');
@@ -442,11 +459,89 @@ Handle strong_close_fapl() {
 }
 }  // namespace
 
-Node create_file(const std::filesystem::path& path) {
+namespace {
+constexpr char kSealMagic[] = "GUIDEWAY-CUBE 1\n";
+
+std::string sha256_of_file_from(int fd, std::uint64_t from, std::uint64_t to, bool& ok) {
+  Sha256 h;
+  std::string buf(1u << 20, '\0');
+  ok = true;
+  for (std::uint64_t at = from; at < to;) {
+    const auto want = static_cast<std::size_t>(std::min<std::uint64_t>(to - at, buf.size()));
+    const ssize_t n = ::pread(fd, buf.data(), want, static_cast<off_t>(at));
+    if (n <= 0) {
+      if (n < 0 && errno == EINTR) continue;
+      ok = false;
+      return "";
+    }
+    h.update(std::string_view(buf.data(), static_cast<std::size_t>(n)));
+    at += static_cast<std::uint64_t>(n);
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (auto b : h.digest()) {
+    out += kHex[b >> 4];
+    out += kHex[b & 15];
+  }
+  return out;
+}
+}  // namespace
+
+Seal read_seal(const std::filesystem::path& path, bool verify) {
+  Seal seal;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return seal;
+  char block[kUserBlock] = {};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || ::pread(fd, block, sizeof block, 0) != static_cast<ssize_t>(sizeof block) ||
+      std::memcmp(block, kSealMagic, sizeof kSealMagic - 1) != 0) {
+    ::close(fd);
+    return seal;
+  }
+  // "GUIDEWAY-CUBE 1\n" "job <name>\n" "size <bytes>\n" "sha256 <hex>\n", NUL padded.
+  const std::string text(block, strnlen(block, sizeof block));
+  auto field = [&](const std::string& key) -> std::string {
+    const auto at = text.find("\n" + key + " ");
+    if (at == std::string::npos) return "";
+    const auto from = at + key.size() + 2;
+    return text.substr(from, text.find('\n', from) - from);
+  };
+  const std::string size = field("size"), digest = field("sha256");
+  seal.job_name = field("job");
+  seal.present = !size.empty() && digest.size() == 64;
+  if (seal.present && verify) {
+    bool ok = false;
+    seal.intact = size == std::to_string(st.st_size) &&
+                  sha256_of_file_from(fd, kUserBlock, static_cast<std::uint64_t>(st.st_size), ok) == digest && ok;
+  }
+  ::close(fd);
+  return seal;
+}
+
+void seal_file(const std::filesystem::path& path, const std::string& job_name) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) throw IoError(path.string() + ": cannot seal the file: " + std::strerror(errno));
+  struct stat st {};
+  bool ok = ::fstat(fd, &st) == 0;
+  const std::string digest = ok ? sha256_of_file_from(fd, kUserBlock, static_cast<std::uint64_t>(st.st_size), ok) : "";
+  std::string name = job_name;
+  for (char& c : name)
+    if (c == '\n' || c == '\0') c = ' ';
+  std::string text = std::string(kSealMagic) + "job " + name.substr(0, 200) + "\nsize " +
+                     std::to_string(st.st_size) + "\nsha256 " + digest + "\n";
+  text.resize(kUserBlock, '\0');
+  ok = ok && ::pwrite(fd, text.data(), text.size(), 0) == static_cast<ssize_t>(text.size()) && ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!ok) throw IoError(path.string() + ": cannot seal the file: " + std::strerror(err));
+}
+
+Node create_file(const std::filesystem::path& path, bool with_user_block) {
   silence_library_errors();
   Handle fcpl = own_plist(H5Pcreate(H5P_FILE_CREATE));
   if (fcpl.valid())
     H5Pset_link_creation_order(fcpl.id(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  if (fcpl.valid() && with_user_block) H5Pset_userblock(fcpl.id(), kUserBlock);
   Handle fapl = strong_close_fapl();
   Handle f(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.id(), fapl.id()), H5Fclose);
   if (!f.valid()) {
@@ -458,14 +553,34 @@ Node create_file(const std::filesystem::path& path) {
 
 Node open_file_read(const std::filesystem::path& path) {
   silence_library_errors();
+  const Seal seal = read_seal(path, true);
+  if (seal.present && !seal.intact)
+    throw IoError(path.string() + ": damaged file: its bytes do not match the SHA-256 sealed in it "
+                  "when it was written");
   Handle fapl = strong_close_fapl();
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id()), H5Fclose);
   if (!f.valid()) {
     const std::string cause = library_error_text();
     throw IoError(path.string() + ": cannot open as an HDF5 file" + (cause.empty() ? "" : ": HDF5: " + cause));
   }
+  if (!seal.present) {
+    // A user block of our size without a seal: the seal itself was damaged.
+    Handle fcpl(H5Fget_create_plist(f.id()), H5Pclose);
+    hsize_t block = 0;
+    if (fcpl.valid() && H5Pget_userblock(fcpl.id(), &block) >= 0 && block == kUserBlock)
+      throw IoError(path.string() + ": damaged file: its integrity seal (the first 512 bytes) is damaged");
+  }
   return Node(std::move(f), path.string(), "/");
 }
+
+namespace {
+// Files whose H5Fclose failed: HDF5 1.10 crashes if they are closed a second time.
+std::mutex g_failed_mutex;
+std::vector<hid_t>& failed_closes() {
+  static std::vector<hid_t> ids;
+  return ids;
+}
+}  // namespace
 
 void close_file(Node& file) {
   if (!file.handle_.valid()) return;
@@ -474,8 +589,12 @@ void close_file(Node& file) {
   std::string cause = flushed ? "" : library_error_text();
   const bool closed = H5Fclose(id) >= 0;
   if (!closed && cause.empty()) cause = library_error_text();
+  if (!closed) {
+    std::lock_guard lock(g_failed_mutex);
+    failed_closes().push_back(id);
+  }
   if (!flushed || !closed) {
-    close_all_open_objects();  // nothing left open for the library's atexit flush
+    close_all_open_objects();
     throw IoError(file.file() + ": cannot write the file" + (cause.empty() ? "" : ": HDF5: " + cause));
   }
 }
@@ -487,8 +606,18 @@ std::size_t close_all_open_objects() {
   const ssize_t got = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_ALL, ids.size(), ids.data());
   for (ssize_t i = 0; i < got; ++i) {
     const hid_t id = ids[static_cast<std::size_t>(i)];
+    bool failed = false;
+    {
+      std::lock_guard lock(g_failed_mutex);
+      failed = std::find(failed_closes().begin(), failed_closes().end(), id) != failed_closes().end();
+    }
     switch (H5Iget_type(id)) {
-      case H5I_FILE: H5Fclose(id); break;
+      case H5I_FILE:
+        if (!failed && H5Fclose(id) < 0) {
+          std::lock_guard lock(g_failed_mutex);
+          failed_closes().push_back(id);
+        }
+        break;
       case H5I_GROUP: H5Gclose(id); break;
       case H5I_DATASET: H5Dclose(id); break;
       case H5I_ATTR: H5Aclose(id); break;
