@@ -1,17 +1,63 @@
 // Checked RAII wrapper over the HDF5 C API (hdf5.h).
 #include "guideway/hdf5.h"
 
+#include <fcntl.h>
 #include <hdf5_hl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstring>
 #include <mutex>
 
 #include "guideway/errors.h"
+#include "guideway/sha256.h"
 
 namespace guideway::h5 {
 
 void silence_library_errors() {
   static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  std::call_once(once, [] {
+    // Every file is closed by its owner (RAII, checked). The library's own atexit shutdown would
+    // try again to flush a file whose close failed (disk full) and crash: switch it off.
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  });
+}
+
+std::string library_error_text() {
+  struct Walk {
+    std::string innermost, minor;
+  } walk;
+  // Downward: the API call first, its innermost cause last; the innermost says what happened
+  // ("file write failed: ... errno = 28, error message = 'No space left on device'").
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        auto* w = static_cast<Walk*>(data);
+        if (e->desc != nullptr && e->desc[0] != '\0') w->innermost = e->desc;
+        char msg[256] = {};
+        H5E_type_t type;
+        if (H5Eget_msg(e->min_num, &type, msg, sizeof msg) > 0) w->minor = msg;
+        return 0;
+      },
+      &walk);
+  H5Eclear2(H5E_DEFAULT);
+  std::string out = walk.innermost;
+  // POSIX failures carry a long record ("file write failed: time = ..., errno = 28, error
+  // message = 'No space left on device', ..."): keep what failed and the system's words.
+  if (const auto at = out.find("error message = '"); at != std::string::npos) {
+    const auto from = at + 17;
+    const auto to = out.find('\'', from);
+    const auto colon = out.find(':');
+    out = (colon != std::string::npos && colon < at ? out.substr(0, colon) + ": " : std::string()) +
+          out.substr(from, to == std::string::npos ? std::string::npos : to - from);
+  }
+  if (!walk.minor.empty() && out.find(walk.minor) == std::string::npos)
+    out += out.empty() ? walk.minor : " (" + walk.minor + ")";
+  std::replace(out.begin(), out.end(), '\n', ' ');
+  return out;
 }
 
 void Handle::reset() {
@@ -59,7 +105,8 @@ Handle group_create_plist() {
 void Node::fail(const std::string& what) const {
   std::string where = file_;
   if (!path_.empty() && path_ != "/") where += ": " + path_;
-  throw IoError(where + ": " + what);
+  const std::string cause = library_error_text();
+  throw IoError(where + ": " + what + (cause.empty() ? "" : ": HDF5: " + cause));
 }
 
 std::string Node::child_path(const std::string& name) const {
@@ -182,12 +229,38 @@ Node Node::open_dataset(const std::string& name) const {
   return Node(std::move(d), file_, child_path(name));
 }
 
+namespace {
+// Chunks of at most ~1 MiB: the whole dataset when small, else the leading axes cut down.
+std::vector<hsize_t> chunk_dims(const std::vector<std::size_t>& dims, std::size_t element_size) {
+  constexpr std::size_t kChunkBytes = 1u << 20;
+  std::vector<hsize_t> c(dims.begin(), dims.end());
+  auto bytes = [&] {
+    std::size_t n = element_size;
+    for (auto d : c) n *= static_cast<std::size_t>(d);
+    return n;
+  };
+  for (std::size_t axis = 0; axis < c.size() && bytes() > kChunkBytes; ++axis)
+    while (c[axis] > 1 && bytes() > kChunkBytes) c[axis] = (c[axis] + 1) / 2;
+  return c;
+}
+}  // namespace
+
 Node Node::create_dataset(const std::string& name, const std::vector<std::size_t>& dims,
-                          hid_t type) const {
+                          hid_t type, std::size_t element_size) const {
   Handle space = make_space(dims);
   if (!space.valid()) fail("cannot create dataspace for '" + name + "'");
   Handle dcpl = own_plist(H5Pcreate(H5P_DATASET_CREATE));
-  if (dcpl.valid()) H5Pset_attr_creation_order(dcpl.id(), H5P_CRT_ORDER_TRACKED);
+  if (!dcpl.valid()) fail("cannot create dataset properties for '" + name + "'");
+  H5Pset_attr_creation_order(dcpl.id(), H5P_CRT_ORDER_TRACKED);
+  // Fletcher-32 needs chunked storage, which needs a non-empty, non-scalar shape; HDF5 applies
+  // no filter to variable-length strings (their digest alone covers them).
+  const bool chunkable = H5Tis_variable_str(type) <= 0 && !dims.empty() && std::none_of(dims.begin(), dims.end(), [](std::size_t d) { return d == 0; });
+  if (chunkable) {
+    const std::vector<hsize_t> c = chunk_dims(dims, element_size);
+    if (H5Pset_chunk(dcpl.id(), static_cast<int>(c.size()), c.data()) < 0 ||
+        H5Pset_fletcher32(dcpl.id()) < 0)
+      fail("cannot set up checksummed chunks for '" + name + "'");
+  }
   Handle d(H5Dcreate2(id(), name.c_str(), type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
            H5Dclose);
   if (!d.valid()) fail("cannot create dataset '" + name + "'");
@@ -199,27 +272,61 @@ void Node::write_all(hid_t type, const void* data, const char* what) const {
     fail(std::string("cannot write ") + what);
 }
 
+namespace {
+static_assert(std::endian::native == std::endian::little,
+              "digests hash the in-memory bytes of little-endian numbers");
+
+template <class T>
+std::string digest_of(const std::vector<T>& data) {
+  return sha256_hex(std::string_view(reinterpret_cast<const char*>(data.data()), data.size() * sizeof(T)));
+}
+
+std::string digest_of_strings(const std::vector<std::string>& data) {
+  Sha256 h;
+  for (const auto& s : data) {
+    h.update(s);
+    h.update(std::string_view("\0", 1));
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (auto b : h.digest()) {
+    out += kHex[b >> 4];
+    out += kHex[b & 15];
+  }
+  return out;
+}
+}  // namespace
+
+void Node::check_digest(const std::string& digest) const {
+  if (!has_attr(kDigestAttribute)) return;  // cubes of engines before the digests
+  if (attr_string(kDigestAttribute) != digest)
+    fail("damaged data: the values do not match their SHA-256 (guideway_sha256)");
+}
+
 Node Node::write_doubles(const std::string& name, const std::vector<std::size_t>& dims,
                          const std::vector<double>& data) const {
   if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
-  Node d = create_dataset(name, dims, H5T_IEEE_F64LE);
+  Node d = create_dataset(name, dims, H5T_IEEE_F64LE, 8);
   if (!data.empty()) d.write_all(H5T_NATIVE_DOUBLE, data.data(), "float64 data");
+  d.set_attr(kDigestAttribute, digest_of(data));
   return d;
 }
 
 Node Node::write_int64(const std::string& name, const std::vector<std::size_t>& dims,
                        const std::vector<std::int64_t>& data) const {
   if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
-  Node d = create_dataset(name, dims, H5T_STD_I64LE);
+  Node d = create_dataset(name, dims, H5T_STD_I64LE, 8);
   if (!data.empty()) d.write_all(H5T_NATIVE_INT64, data.data(), "int64 data");
+  d.set_attr(kDigestAttribute, digest_of(data));
   return d;
 }
 
 Node Node::write_uint8(const std::string& name, const std::vector<std::size_t>& dims,
                        const std::vector<std::uint8_t>& data) const {
   if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
-  Node d = create_dataset(name, dims, H5T_STD_U8LE);
+  Node d = create_dataset(name, dims, H5T_STD_U8LE, 1);
   if (!data.empty()) d.write_all(H5T_NATIVE_UINT8, data.data(), "uint8 data");
+  d.set_attr(kDigestAttribute, digest_of(data));
   return d;
 }
 
@@ -227,11 +334,12 @@ Node Node::write_strings(const std::string& name, const std::vector<std::size_t>
                          const std::vector<std::string>& data) const {
   if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
   Handle type = vlen_string_type();
-  Node d = create_dataset(name, dims, type.id());
+  Node d = create_dataset(name, dims, type.id(), sizeof(char*));
   std::vector<const char*> ptrs;
   ptrs.reserve(data.size());
   for (const auto& s : data) ptrs.push_back(s.c_str());
   if (!ptrs.empty()) d.write_all(type.id(), ptrs.data(), "string data");
+  d.set_attr(kDigestAttribute, digest_of_strings(data));
   return d;
 }
 
@@ -269,6 +377,14 @@ std::vector<double> Node::read_doubles() const {
   std::vector<double> out(npoints(*this));
   if (!out.empty() && H5Dread(id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail("cannot read float64 data");
+  if (has_attr(kDigestAttribute)) {
+    // The digest covers the values as written (float64, or int64 for integer datasets).
+    if (element_kind() == ElementKind::Float64) {
+      check_digest(digest_of(out));
+    } else {
+      check_digest(digest_of(read_int64()));
+    }
+  }
   return out;
 }
 
@@ -276,6 +392,7 @@ std::vector<std::int64_t> Node::read_int64() const {
   std::vector<std::int64_t> out(npoints(*this));
   if (!out.empty() && H5Dread(id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail("cannot read integer data");
+  check_digest(digest_of(out));
   return out;
 }
 
@@ -283,6 +400,7 @@ std::vector<std::uint8_t> Node::read_uint8() const {
   std::vector<std::uint8_t> out(npoints(*this));
   if (!out.empty() && H5Dread(id(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail("cannot read uint8 data");
+  check_digest(digest_of(out));
   return out;
 }
 
@@ -296,11 +414,15 @@ std::vector<std::string> Node::read_strings() const {
   if (H5Tis_variable_str(ftype.id()) > 0) {
     Handle mtype = vlen_string_type();
     std::vector<char*> ptrs(n, nullptr);
-    if (H5Dread(id(), mtype.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
+    if (H5Dread(id(), mtype.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) {
+      for (char* p : ptrs) H5free_memory(p);  // whatever a failed read allocated (free(NULL) is fine)
       fail("cannot read string data");
-    for (char* p : ptrs) out.emplace_back(p != nullptr ? p : "");
-    Handle space = own_space(H5Dget_space(id()));
-    H5Dvlen_reclaim(mtype.id(), space.id(), H5P_DEFAULT, ptrs.data());
+    }
+    for (char* p : ptrs) {
+      out.emplace_back(p != nullptr ? p : "");
+      H5free_memory(p);
+    }
+    check_digest(digest_of_strings(out));
     return out;
   }
   const std::size_t size = H5Tget_size(ftype.id());
@@ -314,6 +436,7 @@ std::vector<std::string> Node::read_strings() const {
     while (!s.empty() && s.back() == '\0') s.pop_back();
     out.push_back(std::move(s));
   }
+  check_digest(digest_of_strings(out));
   return out;
 }
 
@@ -328,21 +451,182 @@ void Node::attach_scale(const Node& scale, unsigned axis) const {
 
 // ---------------------------------------------------------------- files
 
-Node create_file(const std::filesystem::path& path) {
+namespace {
+Handle strong_close_fapl() {
+  Handle fapl = own_plist(H5Pcreate(H5P_FILE_ACCESS));
+  if (fapl.valid()) H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG);
+  return fapl;
+}
+}  // namespace
+
+namespace {
+constexpr char kSealMagic[] = "GUIDEWAY-CUBE 1\n";
+
+std::string sha256_of_file_from(int fd, std::uint64_t from, std::uint64_t to, bool& ok) {
+  Sha256 h;
+  std::string buf(1u << 20, '\0');
+  ok = true;
+  for (std::uint64_t at = from; at < to;) {
+    const auto want = static_cast<std::size_t>(std::min<std::uint64_t>(to - at, buf.size()));
+    const ssize_t n = ::pread(fd, buf.data(), want, static_cast<off_t>(at));
+    if (n <= 0) {
+      if (n < 0 && errno == EINTR) continue;
+      ok = false;
+      return "";
+    }
+    h.update(std::string_view(buf.data(), static_cast<std::size_t>(n)));
+    at += static_cast<std::uint64_t>(n);
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (auto b : h.digest()) {
+    out += kHex[b >> 4];
+    out += kHex[b & 15];
+  }
+  return out;
+}
+}  // namespace
+
+Seal read_seal(const std::filesystem::path& path, bool verify) {
+  Seal seal;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return seal;
+  char block[kUserBlock] = {};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || ::pread(fd, block, sizeof block, 0) != static_cast<ssize_t>(sizeof block) ||
+      std::memcmp(block, kSealMagic, sizeof kSealMagic - 1) != 0) {
+    ::close(fd);
+    return seal;
+  }
+  // "GUIDEWAY-CUBE 1\n" "job <name>\n" "size <bytes>\n" "sha256 <hex>\n", NUL padded.
+  const std::string text(block, strnlen(block, sizeof block));
+  auto field = [&](const std::string& key) -> std::string {
+    const auto at = text.find("\n" + key + " ");
+    if (at == std::string::npos) return "";
+    const auto from = at + key.size() + 2;
+    return text.substr(from, text.find('\n', from) - from);
+  };
+  const std::string size = field("size"), digest = field("sha256");
+  seal.job_name = field("job");
+  seal.present = !size.empty() && digest.size() == 64;
+  if (seal.present && verify) {
+    bool ok = false;
+    seal.intact = size == std::to_string(st.st_size) &&
+                  sha256_of_file_from(fd, kUserBlock, static_cast<std::uint64_t>(st.st_size), ok) == digest && ok;
+  }
+  ::close(fd);
+  return seal;
+}
+
+void seal_file(const std::filesystem::path& path, const std::string& job_name) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) throw IoError(path.string() + ": cannot seal the file: " + std::strerror(errno));
+  struct stat st {};
+  bool ok = ::fstat(fd, &st) == 0;
+  const std::string digest = ok ? sha256_of_file_from(fd, kUserBlock, static_cast<std::uint64_t>(st.st_size), ok) : "";
+  std::string name = job_name;
+  for (char& c : name)
+    if (c == '\n' || c == '\0') c = ' ';
+  std::string text = std::string(kSealMagic) + "job " + name.substr(0, 200) + "\nsize " +
+                     std::to_string(st.st_size) + "\nsha256 " + digest + "\n";
+  text.resize(kUserBlock, '\0');
+  ok = ok && ::pwrite(fd, text.data(), text.size(), 0) == static_cast<ssize_t>(text.size()) && ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!ok) throw IoError(path.string() + ": cannot seal the file: " + std::strerror(err));
+}
+
+Node create_file(const std::filesystem::path& path, bool with_user_block) {
   silence_library_errors();
   Handle fcpl = own_plist(H5Pcreate(H5P_FILE_CREATE));
   if (fcpl.valid())
     H5Pset_link_creation_order(fcpl.id(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), H5P_DEFAULT), H5Fclose);
-  if (!f.valid()) throw IoError(path.string() + ": cannot create HDF5 file");
+  if (fcpl.valid() && with_user_block) H5Pset_userblock(fcpl.id(), kUserBlock);
+  Handle fapl = strong_close_fapl();
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.id(), fapl.id()), H5Fclose);
+  if (!f.valid()) {
+    const std::string cause = library_error_text();
+    throw IoError(path.string() + ": cannot create HDF5 file" + (cause.empty() ? "" : ": HDF5: " + cause));
+  }
   return Node(std::move(f), path.string(), "/");
 }
 
 Node open_file_read(const std::filesystem::path& path) {
   silence_library_errors();
-  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!f.valid()) throw IoError(path.string() + ": cannot open as an HDF5 file");
+  const Seal seal = read_seal(path, true);
+  if (seal.present && !seal.intact)
+    throw IoError(path.string() + ": damaged file: its bytes do not match the SHA-256 sealed in it "
+                  "when it was written");
+  Handle fapl = strong_close_fapl();
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id()), H5Fclose);
+  if (!f.valid()) {
+    const std::string cause = library_error_text();
+    throw IoError(path.string() + ": cannot open as an HDF5 file" + (cause.empty() ? "" : ": HDF5: " + cause));
+  }
+  if (!seal.present) {
+    // A user block of our size without a seal: the seal itself was damaged.
+    Handle fcpl(H5Fget_create_plist(f.id()), H5Pclose);
+    hsize_t block = 0;
+    if (fcpl.valid() && H5Pget_userblock(fcpl.id(), &block) >= 0 && block == kUserBlock)
+      throw IoError(path.string() + ": damaged file: its integrity seal (the first 512 bytes) is damaged");
+  }
   return Node(std::move(f), path.string(), "/");
+}
+
+namespace {
+// Files whose H5Fclose failed: HDF5 1.10 crashes if they are closed a second time.
+std::mutex g_failed_mutex;
+std::vector<hid_t>& failed_closes() {
+  static std::vector<hid_t> ids;
+  return ids;
+}
+}  // namespace
+
+void close_file(Node& file) {
+  if (!file.handle_.valid()) return;
+  const hid_t id = file.handle_.release();
+  const bool flushed = H5Fflush(id, H5F_SCOPE_LOCAL) >= 0;
+  std::string cause = flushed ? "" : library_error_text();
+  const bool closed = H5Fclose(id) >= 0;
+  if (!closed && cause.empty()) cause = library_error_text();
+  if (!closed) {
+    std::lock_guard lock(g_failed_mutex);
+    failed_closes().push_back(id);
+  }
+  if (!flushed || !closed) {
+    close_all_open_objects();
+    throw IoError(file.file() + ": cannot write the file" + (cause.empty() ? "" : ": HDF5: " + cause));
+  }
+}
+
+std::size_t close_all_open_objects() {
+  const ssize_t n = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
+  if (n <= 0) return 0;
+  std::vector<hid_t> ids(static_cast<std::size_t>(n));
+  const ssize_t got = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_ALL, ids.size(), ids.data());
+  for (ssize_t i = 0; i < got; ++i) {
+    const hid_t id = ids[static_cast<std::size_t>(i)];
+    bool failed = false;
+    {
+      std::lock_guard lock(g_failed_mutex);
+      failed = std::find(failed_closes().begin(), failed_closes().end(), id) != failed_closes().end();
+    }
+    switch (H5Iget_type(id)) {
+      case H5I_FILE:
+        if (!failed && H5Fclose(id) < 0) {
+          std::lock_guard lock(g_failed_mutex);
+          failed_closes().push_back(id);
+        }
+        break;
+      case H5I_GROUP: H5Gclose(id); break;
+      case H5I_DATASET: H5Dclose(id); break;
+      case H5I_ATTR: H5Aclose(id); break;
+      case H5I_DATATYPE: H5Tclose(id); break;
+      default: break;
+    }
+  }
+  H5Eclear2(H5E_DEFAULT);
+  return static_cast<std::size_t>(got);
 }
 
 }  // namespace guideway::h5
