@@ -63,8 +63,8 @@ PARAMS = [
     ("section", "Section", B, "section family (default twin_i_beam): a name, {table: [[height, I, area], ...]} or {family: NAME, <dimension>: <length>, ...}", None, True, None, True, ["twin_i_beam", "box", "single_i"]),
     ("E", "Pressure", B, "elastic modulus of the span material; default 5e6 psi", 0, False, INF, True, None),
     ("density", "Density", B, "mass density, or weight density by its unit (kN/m^3), of the span material; default 150 lb/ft^3", 0, False, INF, True, None),
-    ("comfort", "Comfort", D, "ride comfort specification (default dot-tlv-1975): a name or {table: [[frequency, rms acceleration], ...]}", None, True, None, True, ["dot-tlv-1975", "iso2631-1974-reduced-comfort"]),
-    ("comfort_scale", "Dimensionless", D, "multiplies the permissible rms levels; default 1", 0, False, INF, True, None),
+    ("comfort", "Comfort", B, "ride comfort specification (default dot-tlv-1975): a name or {table: [[frequency, rms acceleration], ...]}", None, True, None, True, ["dot-tlv-1975", "iso2631-1974-reduced-comfort"]),
+    ("comfort_scale", "Dimensionless", B, "multiplies the permissible rms levels; default 1", 0, False, INF, True, None),
     ("camber_min", "Dimensionless", D, "lowest camber (units of y*) the design must tolerate (with camber_max)", INF, True, INF, True, None),
     ("camber_max", "Dimensionless", D, "highest camber (units of y*) the design must tolerate (with camber_min)", INF, True, INF, True, None),
     ("check_speeds", "Speeds", D, "lower speeds at which the design is also checked: a list, {from, to, step} or {linspace: [a, b, n]}", None, True, None, True, None),
@@ -80,7 +80,11 @@ PARAMS = [
 
 RESPONSE_OUTPUTS = ["Ym", "Mtm", "Ym_span", "af", "bf", "ar", "br", "rms_front", "rms_rear",
                     "freq_ratio", "peak_accel_front", "peak_accel_rear", "force_variation",
-                    "peak_accel_front_g", "peak_accel_rear_g", "Yof_max", "Yor_max"]
+                    "peak_accel_front_g", "peak_accel_rear_g", "Yof_max", "Yor_max",
+                    "Ym_m", "Mtm_Nm", "y_star", "rms_front_ms2", "rms_rear_ms2", "rms_front_g",
+                    "rms_rear_g", "peak_accel_front_ms2", "peak_accel_rear_ms2", "freq_hz",
+                    "permissible_rms", "comfort_ratio", "limiting_harmonic", "limiting_frequency",
+                    "comfort_ok"]
 DESIGN_OUTPUTS = ["EI", "I", "area", "height", "f1", "Vc", "ym", "deflection_ratio", "stress",
                   "concrete_per_length", "limiting_frequency", "limiting_harmonic",
                   "comfort_ratio", "iterations", "converged"]

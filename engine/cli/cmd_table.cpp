@@ -1,4 +1,4 @@
-// `guideway table CUBE.h5 [--values a,b] [--rows p] [--cols p,q] [--format md|csv] [--units us|si]`
+// `guideway table CUBE.h5 [--values a,b] [--rows p] [--cols p,q] [--format md|csv|tidy|long] [--units us|si]`
 #include <iostream>
 #include <memory>
 
@@ -17,10 +17,12 @@ CLI::App* add_table_command(CLI::App& app, Action& action) {
       "Print design tables from a result cube, in the layout of the report's Tables 5.2-5.9.\n"
       "Rows: one block per value of --rows (default k: single span, 2-span, ...), one line per\n"
       "quantity; columns: every combination of --cols (default fv,span_length); every other\n"
-      "dimension (the vehicle, say) gives one table per value.\n\n"
+      "dimension (the vehicle, say) gives one table per value. A response cube with a comfort\n"
+      "check (job key comfort) prints one line per case: rms and limit in g, ratio, verdict.\n\n"
       "Examples:\n"
       "  guideway table results/tables-5-2-to-5-4.h5\n"
-      "  guideway table results/tables-5-2-to-5-4.h5 --values EI,height --units si --format csv");
+      "  guideway table results/tables-5-2-to-5-4.h5 --values EI,height --units si --format csv\n"
+      "  guideway table results/tables-5-2-to-5-4.h5 --format tidy");
   sub->add_option("cube", *cube_path, "result cube written by `guideway run`")->required();
   sub->add_option("--values", opts->values,
                   "outputs to show, comma separated (default EI,area,height,f1,deflection_ratio,"
@@ -29,8 +31,10 @@ CLI::App* add_table_command(CLI::App& app, Action& action) {
   sub->add_option("--rows", opts->rows, "row parameter (a dimension or zip member; default k)");
   sub->add_option("--cols", opts->cols, "column parameters, comma separated (default fv,span_length)")
       ->delimiter(',');
-  sub->add_option("--format", opts->format, "md (Markdown, default) or csv")
-      ->check(CLI::IsMember({"md", "csv"}));
+  sub->add_option("--format", opts->format,
+                  "md (Markdown, default), csv (the table as printed), tidy (one row per case, "
+                  "bare names, a units row) or long (one row per case and quantity, a unit column)")
+      ->check(CLI::IsMember({"md", "csv", "tidy", "long"}));
   sub->add_option("--units", opts->units, "us (the report's units, default) or si")
       ->check(CLI::IsMember({"us", "si"}));
   action = [cube_path, opts] {

@@ -149,8 +149,12 @@ TEST(Params, DesignRules) {
   EXPECT_EQ(first_problem("design", cam), "camber_min: camber_min (0.5) must not exceed camber_max (0.2)");
   EXPECT_EQ(first_problem("design", with("vc_min", 5.0)),
             "vc_min: vc_min (5) must be below vc_max (4)");
+  EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"peak_limit", 1.0}})),
+            "peak_limit: \"peak_limit\" is a design-study parameter; this is a response study");
+  // Issue 11.4: comfort is a response-study key too (a comfort check), given the vehicle's scales.
   EXPECT_EQ(first_problem("response", set({{"Vc", 1.0}, {"comfort", std::string("dot-tlv-1975")}})),
-            "comfort: \"comfort\" is a design-study parameter; this is a response study");
+            "comfort: the comfort check needs the vehicle's mass: give M, or weight with the span's "
+            "mass_per_length (or height)");
 }
 
 TEST(Params, RangesAndTypes) {

@@ -33,9 +33,14 @@ TEST(RunCase, DimensionalInputsMapToTheReportsGroups) {
   ASSERT_EQ(a.status, CaseStatus::Done) << a.error;
   ASSERT_EQ(b.status, CaseStatus::Done) << b.error;
   for (const auto& [name, values] : b.outputs) {
+    // SI companions need the span's EI and the weight, which only the dimensional case gives
+    // (checked in test_response_comfort.cpp).
+    if (name == "Ym_m" || name == "Mtm_Nm" || name == "y_star" || name == "freq_hz") continue;
     ASSERT_EQ(a.outputs.at(name).size(), values.size()) << name;
-    for (std::size_t i = 0; i < values.size(); ++i)
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (std::isnan(values[i]) && std::isnan(a.outputs.at(name)[i])) continue;  // no comfort asked
       EXPECT_NEAR(a.outputs.at(name)[i], values[i], 1e-9 * (1 + std::abs(values[i]))) << name;
+    }
   }
 }
 

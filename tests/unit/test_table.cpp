@@ -52,6 +52,40 @@ TEST(Table, CsvInSiUnits) {
   EXPECT_NE(csv.find(",single span,EI (N m^2),2.772e+10,1e+10"), std::string::npos) << csv;
 }
 
+// Issue 11.7: the US table wrote "f1 (hertz)"; a unit is a unit.
+TEST(Table, FrequencyIsInHzInBothSystems) {
+  Cube c = small_cube();
+  c.outputs.push_back({"f1", "Hz", "", TrailingDim::None, {2.0, 3, 4, 0}});
+  TableOptions o;
+  o.cols = {"span_length"};
+  o.values = {"f1"};
+  const std::string md = render_tables(c, o);
+  EXPECT_NE(md.find("| single span | f1 (Hz) | 2.0 | 3.0 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("hertz"), std::string::npos) << md;
+}
+
+// Issue 11.9: tables as data. One row per case, bare names, the units in their own row.
+TEST(Table, TidyHasOneRowPerCaseAndAUnitsRow) {
+  TableOptions o;
+  o.format = "tidy";
+  o.values = {"EI", "height"};
+  const std::string us = render_tables(small_cube(), o);
+  EXPECT_NE(us.find("case_id,status,k,span_length,EI,height\n"), std::string::npos) << us;
+  EXPECT_NE(us.find("units,,1,ft,lb in^2,ft\n"), std::string::npos) << us;
+  // 2.772e10 N m^2 / (4.4482216152605 N/lbf x 0.0254^2 m^2/in^2) = 9.65916e12 lb in^2; 1.8928 m = 6.20997 ft.
+  EXPECT_NE(us.find("a,done,1,50,9.65916e+12,6.20997\n"), std::string::npos) << us;
+  EXPECT_NE(us.find("d,failed,3,100,,\n"), std::string::npos) << us;
+  std::size_t lines = 0;
+  for (char ch : us) lines += ch == '\n';
+  EXPECT_EQ(lines, 2u + 4u);  // header, units, one per case
+  o.units = "si";
+  o.format = "long";
+  const std::string lng = render_tables(small_cube(), o);
+  EXPECT_NE(lng.find("case_id,status,k,span_length,quantity,value,unit\n"), std::string::npos) << lng;
+  EXPECT_NE(lng.find("b,done,1,30.48,EI,1e+10,N m^2\n"), std::string::npos) << lng;
+  EXPECT_NE(lng.find("b,done,1,30.48,height,1,m\n"), std::string::npos) << lng;
+}
+
 TEST(Table, UnknownNamesAreUsageErrors) {
   TableOptions o;
   o.cols = {"fv"};

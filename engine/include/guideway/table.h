@@ -5,6 +5,9 @@
 // zip, say) gives one table per value, titled with its coordinates.
 // US units follow the report (lb in^2, in^2, ft, Hz, 1/N, psi, cubic yards per mile); SI units are
 // N m^2, m^2, m, Hz, 1/N, MPa, m^3 per km.
+// A response cube with a comfort check (job key comfort) gives instead one line per case (speed
+// by speed): the limiting harmonic, its rms acceleration and permissible level in g, their ratio
+// and the verdict. --format tidy|long prints one row per case with bare names (docs/tables.md).
 #pragma once
 
 #include <string>
@@ -18,7 +21,8 @@ struct TableOptions {
   std::vector<std::string> values;  // output names; empty = the design set present in the cube
   std::string rows = "k";           // a dimension or zip-member name
   std::vector<std::string> cols = {"fv", "span_length"};
-  std::string format = "md";        // md | csv
+  std::string format = "md";        // md | csv | tidy (one row per case, units row) | long
+                                    // (one row per case and quantity, unit column)
   std::string units = "us";         // us | si
 };
 

@@ -3,12 +3,15 @@
 // solver, and turns every failure into a recorded result.
 #include "guideway/study.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
+#include "guideway/comfort.h"
 #include "guideway/constant_force.h"
 #include "guideway/coupled.h"
 #include "guideway/design.h"
@@ -42,6 +45,25 @@ const std::vector<OutputInfo> kResponseOutputs = {
     {"Yor_max", "1", "largest downward rear pad deflection, in y*", Trailing::None},
     {"crossings", "1", "unit crossings simulated to reach the steady state (coupled solver)",
      Trailing::None, true},
+    // Dimensional companions (docs/response-units.md): NaN where the inputs do not fix the scale.
+    {"Ym_m", "m", "maximum mid-span deflection over spans and time", Trailing::None},
+    {"Mtm_Nm", "N m", "maximum mid-span moment over spans and time", Trailing::None},
+    {"y_star", "m", "reference deflection y* = 2 W l_s^3 / (pi^4 EI)", Trailing::None},
+    {"rms_front_ms2", "m/s^2", "rms front body acceleration per harmonic", Trailing::Harmonic},
+    {"rms_rear_ms2", "m/s^2", "rms rear body acceleration per harmonic", Trailing::Harmonic},
+    {"rms_front_g", "1", "rms front body acceleration per harmonic, in g", Trailing::Harmonic},
+    {"rms_rear_g", "1", "rms rear body acceleration per harmonic, in g", Trailing::Harmonic},
+    {"peak_accel_front_ms2", "m/s^2", "peak front body acceleration", Trailing::None},
+    {"peak_accel_rear_ms2", "m/s^2", "peak rear body acceleration", Trailing::None},
+    {"freq_hz", "Hz", "frequency of each harmonic at the body", Trailing::Harmonic},
+    // Comfort check of the given guideway (job key comfort; the design study's specification).
+    {"permissible_rms", "m/s^2", "permissible rms acceleration of each harmonic (comfort)",
+     Trailing::Harmonic},
+    {"comfort_ratio", "1", "worst rms acceleration over its permissible level (comfort)",
+     Trailing::None},
+    {"limiting_harmonic", "1", "harmonic with the largest comfort ratio", Trailing::None},
+    {"limiting_frequency", "Hz", "frequency of the limiting harmonic", Trailing::None},
+    {"comfort_ok", "1", "1 if comfort_ratio <= 1, else 0 (comfort)", Trailing::None},
 };
 
 
@@ -221,10 +243,112 @@ void put_coupled_histories(CaseResult& r, const CoupledResult& s) {
   r.histories["force_rear"] = s.force_rear;
 }
 
+// The scales that turn the nondimensional response into SI, as far as the case fixes them.
+struct Scales {
+  std::optional<double> accel;  // m/s^2 per omega_v^2 y*: 2 M g / Omega^2 (needs M, Omega)
+  std::optional<double> y_star;  // m (needs W, l_s, EI)
+  std::optional<double> moment;  // N m per 2 W l_s / pi^2 (needs W, l_s)
+  std::optional<double> fv;      // Hz (fv, or f* / Omega)
+};
+
+Scales scales_of(const PartialProblem& q, const ParamSet& p) {
+  Scales sc;
+  if (q.M && q.Omega) sc.accel = 2.0 * *q.M * kStandardGravity / (*q.Omega * *q.Omega);
+  const SpanProperties span = span_properties(p);
+  const std::optional<double> length = find_number(p, "span_length");
+  std::optional<double> weight = find_number(p, "weight");
+  if (!weight && q.M && span.known && length) weight = *q.M * kStandardGravity * span.rho_a * *length;
+  if (weight && length) {
+    sc.moment = 2.0 * *weight * *length / (kPi * kPi);
+    if (span.known) sc.y_star = 2.0 * *weight * std::pow(*length, 3) / (std::pow(kPi, 4) * span.EI);
+  }
+  if (auto fv = find_number(p, "fv")) sc.fv = *fv;
+  else if (q.Omega && span.known && length) sc.fv = span.first_frequency(*length) / *q.Omega;
+  return sc;
+}
+
+bool comfort_asked(const ParamSet& p) { return p.count("comfort") > 0 || p.count("comfort_scale") > 0; }
+
+// Throws a ParamError naming what is missing when comfort is asked but cannot be evaluated.
+void require_comfort_inputs(const Scales& sc) {
+  if (!sc.accel)
+    throw ParamError("comfort", "comfort needs the accelerations in m/s^2: give M and Omega, or "
+                                "weight and fv with the span (span_length and EI + "
+                                "mass_per_length or height)");
+  if (!sc.fv)
+    throw ParamError("comfort", "comfort needs the harmonics' frequencies in Hz: give fv, or Omega "
+                                "with the span (span_length and EI + mass_per_length or height)");
+}
+
+// Dimensional companions and the comfort verdict, from the nondimensional outputs in r.
+void put_dimensional(CaseResult& r, const Scales& sc, const ParamSet& p) {
+  auto scaled = [&](const std::string& from, const std::optional<double>& by) {
+    std::vector<double> v = r.outputs.at(from);
+    for (double& x : v) x = by ? x * *by : kNaN;
+    return v;
+  };
+  r.outputs["Ym_m"] = scaled("Ym", sc.y_star);
+  r.outputs["Mtm_Nm"] = scaled("Mtm", sc.moment);
+  put(r, "y_star", sc.y_star ? *sc.y_star : kNaN);
+  std::optional<double> in_g;
+  if (sc.accel) in_g = *sc.accel / kStandardGravity;
+  r.outputs["rms_front_ms2"] = scaled("rms_front", sc.accel);
+  r.outputs["rms_rear_ms2"] = scaled("rms_rear", sc.accel);
+  r.outputs["rms_front_g"] = scaled("rms_front", in_g);
+  r.outputs["rms_rear_g"] = scaled("rms_rear", in_g);
+  r.outputs["peak_accel_front_ms2"] = scaled("peak_accel_front", sc.accel);
+  r.outputs["peak_accel_rear_ms2"] = scaled("peak_accel_rear", sc.accel);
+  r.outputs["freq_hz"] = scaled("freq_ratio", sc.fv);
+
+  const std::size_t H = r.outputs.at("rms_front").size();
+  if (!comfort_asked(p)) {
+    r.outputs["permissible_rms"] = std::vector<double>(H, kNaN);
+    for (const char* name : {"comfort_ratio", "limiting_harmonic", "limiting_frequency", "comfort_ok"})
+      put(r, name, kNaN);
+    return;
+  }
+  require_comfort_inputs(sc);
+  ComfortSpec spec;
+  try {
+    const auto it = p.find("comfort");
+    spec = comfort_from_text(it == p.end() ? std::string("dot-tlv-1975")
+                                           : std::get<std::string>(it->second),
+                             find_number(p, "comfort_scale").value_or(1.0));
+  } catch (const std::invalid_argument& e) {
+    throw ParamError("comfort", e.what());
+  }
+  // The design study's rule (design.cpp demand_of): the larger of front and rear rms of each
+  // harmonic over the level permissible at its frequency; the largest ratio decides.
+  const std::vector<double>& f = r.outputs.at("freq_hz");
+  const std::vector<double>& front = r.outputs.at("rms_front_ms2");
+  const std::vector<double>& rear = r.outputs.at("rms_rear_ms2");
+  std::vector<double> allowed(H, kNaN);
+  double worst = 0;
+  int limiting = 0;
+  for (std::size_t i = 0; i < H; ++i) {
+    allowed[i] = spec.permissible_rms(f[i]);
+    const double ratio = std::max(front[i], rear[i]) / allowed[i];
+    if (std::isnan(ratio))
+      throw std::runtime_error("comfort: the rms acceleration of harmonic " + std::to_string(i + 1) +
+                               " is not defined");
+    if (ratio > worst) {
+      worst = ratio;
+      limiting = static_cast<int>(i) + 1;
+    }
+  }
+  r.outputs["permissible_rms"] = allowed;
+  put(r, "comfort_ratio", worst);
+  put(r, "limiting_harmonic", limiting);
+  put(r, "limiting_frequency", limiting > 0 ? f[static_cast<std::size_t>(limiting - 1)] : kNaN);
+  // A guideway designed to the limit (design study comfort_ratio 1 to rounding) passes its check.
+  put(r, "comfort_ok", worst <= 1.0 + 1e-9 ? 1.0 : 0.0);
+}
+
 CaseResult run_coupled(const PartialProblem& q, const ParamSet& p) {
   const CoupledResult s = solve_coupled(coupled_problem(q, p));
   CaseResult r;
   put_coupled(r, s);
+  put_dimensional(r, scales_of(q, p), p);
   if (q.histories) put_coupled_histories(r, s);
   r.solver_used = "coupled";
   return r;
@@ -233,6 +357,7 @@ CaseResult run_coupled(const PartialProblem& q, const ParamSet& p) {
 CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
   PartialProblem q = response_problem(p);
   q.histories = spec.histories;
+  if (comfort_asked(p)) require_comfort_inputs(scales_of(q, p));  // before any solving
   if (spec.solver == "coupled") return run_coupled(q, p);
   if (spec.solver == "auto" && !q.M)
     throw ParamError("M", "solver auto estimates the suspension force variation, which needs the "
@@ -244,6 +369,7 @@ CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
     return run_coupled(q, p);
   CaseResult r;
   put_partial(r, s);
+  put_dimensional(r, scales_of(q, p), p);
   if (spec.histories) put_partial_histories(r, s, q.k);
   r.solver_used = "partial";
   return r;

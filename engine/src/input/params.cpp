@@ -90,12 +90,12 @@ std::vector<ParamInfo> build_catalogue() {
             "150 lb/ft^3)",
             0, false),
       // Design study.
-      entry("comfort", Q::Text, D,
+      entry("comfort", Q::Text, B,
             "ride comfort specification: dot-tlv-1975 (seed Fig. 4.1), "
             "iso2631-1974-reduced-comfort, or {table: [[frequency, rms acceleration], ...]} "
-            "(default dot-tlv-1975)",
+            "(default dot-tlv-1975; response studies: a comfort check when given)",
             -kInf, true, kInf, true, kComfortNames),
-      entry("comfort_scale", Q::Dimensionless, D, "multiplies the permissible rms levels (default 1)",
+      entry("comfort_scale", Q::Dimensionless, B, "multiplies the permissible rms levels (default 1)",
             0, false),
       entry("camber_min", Q::Dimensionless, D, "lowest camber (units of y*) the design must tolerate"),
       entry("camber_max", Q::Dimensionless, D, "highest camber (units of y*) the design must tolerate"),
@@ -626,6 +626,19 @@ std::vector<ParamError> parameter_problems(std::string_view study, std::string_v
       if (!c.has("mass_per_length") && !c.has("height"))
         c.add("weight", "weight needs the span's mass per length to compute M: give "
                         "mass_per_length, or height");
+    }
+    if (c.has("comfort") || c.has("comfort_scale")) {
+      // The comfort check (study.cpp) needs accelerations in m/s^2 (M and Omega) and the
+      // harmonics' frequencies in Hz (fv, or Omega with the span's frequency).
+      const bool mass = c.has("M") || c.has("weight");
+      const bool hz = c.has("fv") || (c.has("Omega") && span && c.has("span_length"));
+      const char* key = c.has("comfort") ? "comfort" : "comfort_scale";
+      if (!mass)
+        c.add(key, "the comfort check needs the vehicle's mass: give M, or weight with the span's "
+                   "mass_per_length (or height)");
+      else if (!hz)
+        c.add(key, "the comfort check needs the suspension frequency in Hz: give fv (with "
+                   "span_length and EI + mass_per_length or height), or Omega with the span");
     }
     for (const char* key : {"section", "E", "density"})
       if (c.has(key) && !c.has("height"))

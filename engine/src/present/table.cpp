@@ -1,6 +1,7 @@
 // Design tables from a result cube (table.h).
 #include "guideway/table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -34,7 +35,7 @@ const std::map<std::string, Display>& displays() {
                 [](double v) { return v; }, Display::Fixed0}},
       {"height", {"h (ft)", "h (m)", [](double v) { return from_si(v, "ft", Quantity::Length); },
                   [](double v) { return v; }, Display::Fixed2}},
-      {"f1", {"f1 (hertz)", "f1 (Hz)", [](double v) { return v; }, [](double v) { return v; }, Display::Fixed1}},
+      {"f1", {"f1 (Hz)", "f1 (Hz)", [](double v) { return v; }, [](double v) { return v; }, Display::Fixed1}},
       {"Vc", {"Vc", "Vc", [](double v) { return v; }, [](double v) { return v; }, Display::Fixed3}},
       {"ym", {"y_m (in)", "y_m (mm)", [](double v) { return from_si(v, "in", Quantity::Length); },
               [](double v) { return v * 1000.0; }, Display::Fixed3}},
@@ -125,20 +126,213 @@ std::string row_label(const Cube& cube, const Axis& axis, std::size_t i, bool us
   return c.name + " " + coordinate_text(c, i, us);
 }
 
+// The unit a quantity is shown in (tidy and long formats): the text in the label's parentheses,
+// with the report's phrases spelled as units.
+std::string unit_of(const std::string& name, const CubeVariable& v, bool us) {
+  if (name == "concrete_per_length") return us ? "yd^3/mi" : "m^3/km";
+  if (name == "ym") return us ? "in" : "mm";
+  const auto d = displays().find(name);
+  if (d == displays().end()) return v.units.empty() ? "1" : v.units;
+  const std::string& label = us ? d->second.label_us : d->second.label_si;
+  const auto open = label.find('(');
+  if (open == std::string::npos) return "1";
+  return label.substr(open + 1, label.rfind(')') - open - 1);
+}
+
+// A coordinate value and its unit, separately (tidy and long formats).
+std::pair<std::string, std::string> coordinate_parts(const CubeCoordinate& c, std::size_t i, bool us) {
+  if (c.text) return {c.texts.at(i), ""};
+  const std::string t = coordinate_text(c, i, us);
+  const auto space = t.find(' ');
+  if (space == std::string::npos) return {t, c.units == "1" ? "1" : c.units};
+  return {t.substr(0, space), t.substr(space + 1)};
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out(1, '"');
+  for (char ch : s) {
+    out.push_back(ch);
+    if (ch == '"') out.push_back('"');
+  }
+  out.push_back('"');
+  return out;
+}
+
+// Index of every dimension of a cell (C order).
+std::vector<std::size_t> cell_index(const Cube& cube, std::size_t cell) {
+  const std::vector<std::size_t> shape = cube.shape();
+  std::vector<std::size_t> index(shape.size(), 0);
+  for (std::size_t d = shape.size(); d-- > 0;) {
+    index[d] = cell % shape[d];
+    cell /= shape[d];
+  }
+  return index;
+}
+
+const CubeVariable* find_output(const Cube& cube, std::string_view name) {
+  for (const auto& v : cube.outputs)
+    if (v.name == name) return &v;
+  return nullptr;
+}
+
+// One row per case: the case id, status, every coordinate and every value, names bare; units in
+// a second line (tidy: first field "units") or, in long form, one row per case and quantity with
+// a unit column.
+std::string render_per_case(const Cube& cube, const std::vector<const CubeVariable*>& vars, bool us,
+                            bool long_form) {
+  std::vector<std::string> coord_names, coord_units;
+  for (const auto& d : cube.dims)
+    for (const auto& c : d.coords) {
+      coord_names.push_back(c.name);
+      coord_units.push_back(c.numbers.empty() && c.text ? "" : coordinate_parts(c, 0, us).second);
+    }
+  std::ostringstream out;
+  auto value_text = [&](const CubeVariable* v, std::size_t cell) {
+    if (cube.status.at(cell) != 1) return std::string();
+    const auto disp = displays().find(v->name);
+    double x = v->data.at(cell);
+    if (disp != displays().end()) x = (us ? disp->second.us : disp->second.si)(x);
+    return format_number(x, Display::General, true);
+  };
+  auto status_text = [&](std::size_t cell) {
+    const int st = cube.status.at(cell);
+    return std::string(st == 1 ? "done" : st == 2 ? "failed" : "pending");
+  };
+  if (long_form) {
+    out << "case_id,status";
+    for (const auto& n : coord_names) out << "," << csv_field(n);
+    out << ",quantity,value,unit\n";
+  } else {
+    out << "case_id,status";
+    for (const auto& n : coord_names) out << "," << csv_field(n);
+    for (const auto* v : vars) out << "," << csv_field(v->name);
+    out << "\nunits,";
+    for (const auto& u : coord_units) out << "," << csv_field(u);
+    for (const auto* v : vars) out << "," << csv_field(unit_of(v->name, *v, us));
+    out << "\n";
+  }
+  for (std::size_t cell = 0; cell < cube.cells(); ++cell) {
+    const std::vector<std::size_t> index = cell_index(cube, cell);
+    std::string head = csv_field(cube.case_id.at(cell)) + "," + status_text(cell);
+    for (std::size_t d = 0; d < cube.dims.size(); ++d)
+      for (const auto& c : cube.dims[d].coords) {
+        head.push_back(',');
+        head += csv_field(coordinate_parts(c, index[d], us).first);
+      }
+    if (long_form) {
+      for (const auto* v : vars)
+        out << head << "," << v->name << "," << value_text(v, cell) << ","
+            << csv_field(unit_of(v->name, *v, us)) << "\n";
+    } else {
+      out << head;
+      for (const auto* v : vars) out << "," << value_text(v, cell);
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+// The comfort check of a response cube: one line per case (speed by speed), the limiting
+// harmonic's rms acceleration against its permissible level, and the verdict.
+std::string render_comfort_check(const Cube& cube, const TableOptions& o) {
+  const bool us = o.units == "us";
+  const CubeVariable* ratio = find_output(cube, "comfort_ratio");
+  const CubeVariable* lim = find_output(cube, "limiting_harmonic");
+  const CubeVariable* freq = find_output(cube, "limiting_frequency");
+  const CubeVariable* ok = find_output(cube, "comfort_ok");
+  const CubeVariable* front = find_output(cube, "rms_front_g");
+  const CubeVariable* rear = find_output(cube, "rms_rear_g");
+  const CubeVariable* allowed = find_output(cube, "permissible_rms");
+  if (!ratio || !lim || !ok || !front || !rear || !allowed || !freq)
+    throw UsageError("the cube has no comfort check: give comfort (and the vehicle and span) in the "
+                     "response job, or name outputs with --values");
+  const std::size_t H = cube.harmonic;
+  std::vector<std::string> heads;
+  for (const auto& d : cube.dims)
+    for (const auto& c : d.coords) {
+      const std::string u = c.text ? "" : coordinate_parts(c, 0, us).second;
+      heads.push_back(u.empty() || u == "1" ? c.name : c.name + " (" + u + ")");
+    }
+  for (const char* h : {"limiting harmonic", "f (Hz)", "rms (g)", "limit (g)", "rms/limit", "verdict"})
+    heads.push_back(h);
+  const bool csv = o.format == "csv";
+  std::ostringstream out;
+  if (csv) {
+    for (std::size_t i = 0; i < heads.size(); ++i) out << (i ? "," : "") << csv_field(heads[i]);
+    out << "\n";
+  } else {
+    out << "Comfort check\n\n|";
+    for (const auto& h : heads) out << " " << h << " |";
+    out << "\n|";
+    for (std::size_t i = 0; i < heads.size(); ++i) out << (i + 6 < heads.size() ? "---|" : "---:|");
+    out << "\n";
+  }
+  std::size_t passes = 0, fails = 0, not_done = 0;
+  for (std::size_t cell = 0; cell < cube.cells(); ++cell) {
+    const std::vector<std::size_t> index = cell_index(cube, cell);
+    std::vector<std::string> f;
+    for (std::size_t d = 0; d < cube.dims.size(); ++d)
+      for (const auto& c : cube.dims[d].coords) f.push_back(coordinate_parts(c, index[d], us).first);
+    const double r = ratio->data.at(cell);
+    if (cube.status.at(cell) != 1 || std::isnan(r)) {
+      ++not_done;
+      const std::string why = cube.status.at(cell) == 2 ? "failed: " + cube.error.at(cell)
+                              : cube.status.at(cell) == 0 ? "pending"
+                                                           : "not evaluated";
+      for (int i = 0; i < 5; ++i) f.push_back(csv ? "" : "-");
+      f.push_back(why);
+    } else {
+      const int h = static_cast<int>(std::lround(lim->data.at(cell)));
+      const std::size_t at = cell * H + static_cast<std::size_t>(h - 1);
+      const double rms = std::max(front->data.at(at), rear->data.at(at));
+      const double limit = allowed->data.at(at) / kStandardGravity;
+      const bool pass = ok->data.at(cell) == 1.0;
+      (pass ? passes : fails)++;
+      f.push_back(std::to_string(h));
+      f.push_back(format_number(freq->data.at(cell), Display::Fixed2, csv));
+      f.push_back(format_number(rms, Display::General, csv));
+      f.push_back(format_number(limit, Display::General, csv));
+      f.push_back(format_number(r, Display::Fixed3, csv));
+      f.push_back(pass ? "ok" : "exceeds");
+    }
+    if (csv) {
+      for (std::size_t i = 0; i < f.size(); ++i) out << (i ? "," : "") << csv_field(f[i]);
+      out << "\n";
+    } else {
+      out << "|";
+      for (const auto& x : f) out << " " << x << " |";
+      out << "\n";
+    }
+  }
+  if (!csv)
+    out << "\n" << passes << " ok, " << fails << " exceeding the comfort limit"
+        << (not_done ? ", " + std::to_string(not_done) + " not evaluated" : std::string()) << "\n";
+  return out.str();
+}
+
 }  // namespace
 
 std::string render_tables(const Cube& cube, const TableOptions& o) {
   const bool csv = o.format == "csv";
   const bool us = o.units == "us";
-  if (o.format != "md" && o.format != "csv")
-    throw UsageError("--format must be md or csv, got '" + o.format + "'");
+  const bool per_case = o.format == "tidy" || o.format == "long";
+  if (o.format != "md" && o.format != "csv" && !per_case)
+    throw UsageError("--format must be md, csv, tidy or long, got '" + o.format + "'");
   if (o.units != "us" && o.units != "si") throw UsageError("--units must be us or si, got '" + o.units + "'");
 
   // The quantities to show.
   std::vector<const CubeVariable*> vars;
   std::vector<std::string> names = o.values;
   const bool defaults = names.empty();
-  if (defaults) names = kDefaultValues;
+  // A response cube with a comfort check: the speed-by-speed verdict.
+  const auto study = cube.attrs.find("study");
+  const bool response = study != cube.attrs.end() && study->second == "response";
+  if (defaults && response && (o.format == "md" || o.format == "csv"))
+    return render_comfort_check(cube, o);
+  if (defaults && response)
+    names = {"comfort_ratio", "limiting_harmonic", "limiting_frequency", "comfort_ok", "Ym_m", "Mtm_Nm"};
+  else if (defaults) names = kDefaultValues;
   for (const std::string& n : names) {
     const CubeVariable* found = nullptr;
     for (const auto& v : cube.outputs)
@@ -158,6 +352,7 @@ std::string render_tables(const Cube& cube, const TableOptions& o) {
   if (vars.empty())
     throw UsageError("none of the design quantities (" + std::string("EI, area, height, f1, ...") +
                      ") is in the cube: name outputs with --values");
+  if (per_case) return render_per_case(cube, vars, us, o.format == "long");
 
   const Axis row = find_axis(cube, o.rows, "row parameter");
   std::vector<Axis> cols;
