@@ -199,14 +199,15 @@ CLI::App* add_plan_command(CLI::App& app, Action& action) {
       "--all. --json prints one JSON object with everything, including the completed parameters\n"
       "(defaults filled in) of every case.\n\n"
       "Example:\n"
-      "  $ guideway plan sweeps/fig3-1.yaml\n"
-      "  job fig3-1: response study, partial solver  (sweeps/fig3-1.yaml, sha256 3f2a...)\n"
-      "  dimensions (2):\n"
+      "  $ guideway plan sweeps/fig-3-1.yaml\n"
+      "  job fig-3-1: response study, partial solver  (sweeps/fig-3-1.yaml, sha256 ...)\n"
+      "  dimensions (3):\n"
       "    k [2]: 1, 3\n"
-      "    Vc [50]: 0.05, 0.1, ... 2.5 (50 values)\n"
-      "  cases: 100\n"
+      "    xi_m [2]: 0, 0.02\n"
+      "    Vc [119]: 0.05, 0.075, 0.1, ... 3 (119 values)\n"
+      "  cases: 476\n"
       "  ...\n"
-      "  $ guideway plan sweeps/fig3-1.yaml --json | python3 -m json.tool");
+      "  $ guideway plan sweeps/fig-3-1.yaml --json | python3 -m json.tool");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   auto all = std::make_shared<bool>(false);

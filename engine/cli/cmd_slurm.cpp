@@ -351,10 +351,10 @@ CLI::App* add_slurm_command(CLI::App& app, Action& action) {
       "current directory; Slurm logs go to <OUT dir>/slurm-logs/. A shard is complete when its\n"
       "part already holds every case it owns: regenerate after failures to resubmit only the rest.\n\n"
       "Example:\n"
-      "  guideway slurm sweeps/fig3-1.yaml --tasks 8 --cpus-per-task 4 --partition debug \\\n"
-      "      --time 1:00:00 --script fig3-1.slurm.sh\n"
-      "  bash fig3-1.slurm.sh                       # or add --submit to do both\n"
-      "  guideway status results/fig3-1.h5          # once the merge job has run\n\n"
+      "  guideway slurm sweeps/fig-3-1.yaml --tasks 8 --cpus-per-task 4 --partition debug \\\n"
+      "      --time 1:00:00 --script fig-3-1.slurm.sh\n"
+      "  bash fig-3-1.slurm.sh                      # or add --submit to do both\n"
+      "  guideway status results/fig-3-1.h5         # once the merge job has run\n\n"
       "Without Slurm: see docs/scale-out.md (GNU parallel, shell loops, several machines).");
   sub->add_option("job", args->job, "job file (YAML)")->required();
   sub->add_option("--tasks", args->tasks, "number of shards N (array tasks 1..N)")

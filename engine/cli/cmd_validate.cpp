@@ -18,10 +18,11 @@ CLI::App* add_validate_command(CLI::App& app, Action& action) {
       "each, as FILE:LINE:COLUMN: KEY: what was expected.\n\n"
       "Exit codes: 0 valid, 2 problems found, 3 the file cannot be read.\n\n"
       "Example:\n"
-      "  $ guideway validate sweeps/fig3-1.yaml\n"
-      "  sweeps/fig3-1.yaml: ok (100 cases in 2 dimensions)\n"
-      "  $ guideway validate bad.yaml\n"
-      "  bad.yaml:6:5: fixed.spn_length: unknown parameter \"spn_length\"; did you mean \"span_length\"?");
+      "  $ guideway validate sweeps/fig-3-1.yaml\n"
+      "  sweeps/fig-3-1.yaml: ok (476 cases in 3 dimensions)\n"
+      "  $ guideway validate tests/data/jobs/bad-unknown-key.yaml      # exits 2\n"
+      "  tests/data/jobs/bad-unknown-key.yaml:7:3: fixed.spn_length: unknown parameter \"spn_length\"; "
+      "did you mean \"span_length\"?");
   auto path = std::make_shared<std::string>();
   sub->add_option("JOB", *path, "job file (YAML)")->required();
   action = [path] {
