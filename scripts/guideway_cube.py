@@ -660,6 +660,45 @@ def run_main(main: Callable[[Optional[Sequence[str]]], int], argv=None) -> int:
         return 2
 
 
+def _has_finite_data(ax) -> bool:
+    import numpy as np
+
+    for line in ax.lines:
+        if getattr(line, "_guideway_reference", False):
+            continue
+        x, y = (np.asarray(a, dtype=float) for a in line.get_data())
+        if x.size and y.size and (np.isfinite(x) & np.isfinite(y)).any():
+            return True
+    for coll in ax.collections:
+        offsets = np.asarray(coll.get_offsets(), dtype=float)
+        if offsets.size and np.isfinite(offsets).all(axis=-1).any():
+            return True
+        if any(np.isfinite(np.asarray(p.vertices, dtype=float)).all(axis=-1).any() for p in coll.get_paths()):
+            return True
+    return bool(ax.patches or ax.images)
+
+
+def check_every_panel_drawn(fig) -> None:
+    """A figure with an empty panel is an error, not a picture (issue 11.8): every data axes
+    (colour bars aside) must hold at least one finite point; reference lines drawn with
+    reference_line() do not count. A script may say why a panel is empty by setting
+    ax._guideway_empty_reason."""
+    for ax in fig.axes:
+        if hasattr(ax, "_colorbar") or ax.get_label() == "<colorbar>" or not ax.get_visible():
+            continue
+        if not _has_finite_data(ax):
+            what = ax.get_title() or ax.get_ylabel() or "a panel"
+            raise CubeError(getattr(ax, "_guideway_empty_reason", None)
+                            or f"nothing to draw in the panel {what!r}: the cube has no finite values for it")
+
+
+def reference_line(ax, *args, **kwargs):
+    """A horizontal reference line that does not count as data for check_every_panel_drawn."""
+    line = ax.axhline(*args, **kwargs)
+    line._guideway_reference = True
+    return line
+
+
 def figure_main(make_parser, build, argv=None) -> int:
     """The main of every plotting script: parse the arguments, build the figure and its plotted
     data, save the figure (PNG, and SVG with --svg), write the data (--data-out)."""
@@ -667,6 +706,7 @@ def figure_main(make_parser, build, argv=None) -> int:
     def main(args_list: Optional[Sequence[str]]) -> int:
         args = make_parser().parse_args(args_list)
         fig, payload = build(args)
+        check_every_panel_drawn(fig)
         for path in save_figure(fig, args.out, args.svg, args.dpi):
             print(path)
         write_data(args.data_out, payload)

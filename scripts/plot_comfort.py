@@ -31,6 +31,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import guideway_cube as gc  # noqa: E402
 
 ENDS = {"front": ("rms_front", "o", "-"), "rear": ("rms_rear", "s", "--")}
+MAX_LEGEND_CASES = 8  # more cases: a colormap and a colour bar instead of one legend entry each
 
 
 def parser() -> argparse.ArgumentParser:
@@ -81,9 +82,14 @@ def build(args, cube: Optional[gc.Cube] = None):
     ends = ["front", "rear"] if args.end == "both" else [args.end]
     name, scale = comfort_choice(args, cube)
 
-    fig, ax = plt.subplots(figsize=(8.6, 4.8))
-    drawn = []
     freq_series, _ = gc.extract_series(cube, "freq_ratio", "harmonic", select, groups, args.units)
+    # Up to MAX_LEGEND_CASES cases get a colour each in the legend; more share one colormap with a
+    # colour bar along the grouping dimension, so no colour repeats and the legend stays short.
+    many = len(freq_series) > MAX_LEGEND_CASES
+    cmap = plt.get_cmap("viridis")
+    colour = [cmap(j / max(1, len(freq_series) - 1)) if many else f"C{j}" for j in range(len(freq_series))]
+    fig, ax = plt.subplots(figsize=(9.6, 5.0), layout="constrained")
+    drawn = []
     for j, fs in enumerate(freq_series):
         case = {d: i for d, i in fs.index.items() if d != "harmonic"}
         fv = gc.vehicle_frequency(cube, case)
@@ -94,40 +100,57 @@ def build(args, cube: Optional[gc.Cube] = None):
                 "and weight, span_length, EI (or M and Omega)")
         f_hz = fs.y * fv
         for end in ends:
-            var, marker, style = ENDS[end]
+            var, marker, _ = ENDS[end]
             rms, _ = gc.extract_series(cube, var, "harmonic", dict(case), [], args.units)
             y = rms[0].y * to_g
             label = f"{fs.label or cube.name}, {end}"
-            ax.plot(f_hz, y, marker=marker, ls=style, lw=0.8, ms=5, color=f"C{j}",
-                    mfc="none" if end == "rear" else f"C{j}", label=label)
+            # Harmonics are separate frequencies, not a curve: markers, no line across them.
+            ax.plot(f_hz, y, marker=marker, ls="none", ms=5, color=colour[j],
+                    mfc="none" if end == "rear" else colour[j], label=label)
             drawn.append(gc.Series(f_hz, y, case, label, extra={
                 "end": end, "output": var, "harmonic": [int(h) for h in rms[0].x],
                 "fv_hz": fv, "accel_to_g": to_g}))
+    if not any(np.isfinite(s.x).any() and np.isfinite(s.y).any() for s in drawn):
+        raise gc.CubeError(f"{cube.path}: no finished case with finite rms accelerations to draw "
+                           "(failed or pending cases, or a job without a vehicle)")
     finite = np.concatenate([s.x[np.isfinite(s.x) & (s.x > 0)] for s in drawn] or [np.array([1.0])])
     f_lo = min(1.0, finite.min() / 1.5) if finite.size else 1.0
     f_hi = max(20.0, finite.max() * 1.5) if finite.size else 20.0
     fc = np.geomspace(f_lo, f_hi, 200)
     limit = gc.comfort_limit(fc, name, scale)
-    ax.plot(fc, limit, color="k", lw=2.0,
-            label=f"{gc.COMFORT_SPECS[name][1]}" + (f" x {scale:g}" if scale != 1 else ""))
+    curve_label = f"{name} (reconstructed Fig. 4.1)" if name == "dot-tlv-1975" else name
+    curve_label += f" x {scale:g}" if scale != 1 else ""
+    ax.plot(fc, limit, color="k", lw=2.0, label=curve_label)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("frequency of the harmonic [Hz]")
     ax.set_ylabel("rms body acceleration [g]")
     ax.grid(True, which="both", alpha=0.25)
-    # Legend: one entry per case (colour), one per attachment point (marker), the comfort curve.
+    # Legend: one entry per case (colour) unless a colour bar stands for them, one per attachment
+    # point (marker), the comfort curve; outside the axes, kept in the figure by the layout.
     from matplotlib.lines import Line2D
 
-    handles = [Line2D([], [], color=f"C{j}", lw=1.5, label=fs.label or cube.name) for j, fs in enumerate(freq_series)]
-    handles += [Line2D([], [], color="0.3", marker=ENDS[e][1], ls=ENDS[e][2], lw=0.8,
+    handles = [] if many else [Line2D([], [], color=colour[j], marker="o", ls="none", label=fs.label or cube.name)
+                               for j, fs in enumerate(freq_series)]
+    handles += [Line2D([], [], color="0.3", marker=ENDS[e][1], ls="none",
                        mfc="none" if e == "rear" else "0.3", label=f"{e} attachment point") for e in ends]
-    handles.append(Line2D([], [], color="k", lw=2.0, label=f"{name} (reconstructed Fig. 4.1)"
-                          + (f" x {scale:g}" if scale != 1 else "")))
-    ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    handles.append(Line2D([], [], color="k", lw=2.0, label=curve_label))
+    ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+    if many:
+        import matplotlib as mpl
+
+        dim = cube.all_dims()[speeds] if speeds else None
+        ends_label = ((dim.label(0, args.units), dim.label(dim.size - 1, args.units)) if dim is not None
+                      else ("first case", "last case"))
+        sm = mpl.cm.ScalarMappable(cmap=cmap, norm=mpl.colors.Normalize(0, len(freq_series) - 1))
+        bar = fig.colorbar(sm, ax=ax, location="bottom", pad=0.01, shrink=0.5, aspect=40)
+        bar.set_ticks([0, len(freq_series) - 1])
+        bar.set_ticklabels(list(ends_label))
+        bar.ax.tick_params(labelsize=7)
+        bar.set_label(f"{len(freq_series)} cases along {speeds}", fontsize=7)
     held = ", ".join(cube.all_dims()[d].label(i, args.units) for d, i in select.items())
     ax.set_title(args.title or f"{cube.name}: rms acceleration per harmonic" + (f" ({held})" if held else ""),
                  fontsize=10)
-    fig.tight_layout()
     payload = {
         "script": "plot_comfort",
         "cube": os.path.abspath(cube.path),

@@ -180,7 +180,12 @@ def build(args, cube: Optional[gc.Cube] = None, other: Optional[gc.Cube] = None)
                         "cube": os.path.abspath(source.path), "panel": [row, col], "y_factor": scale,
                         "x_factor": xscale}))
             ax.grid(True, alpha=0.3)
-            ax.axhline(0.5 if kind == "forces" else 0.0, color="0.6", lw=0.6)
+            gc.reference_line(ax, 0.5 if kind == "forces" else 0.0, color="0.6", lw=0.6)
+            if kind in KINDS and not any(KINDS[kind][0] in s.histories for s, _ in sources):
+                ax._guideway_empty_reason = (
+                    f"{cube.path}: no {KINDS[kind][0]}/{KINDS[kind][1]} histories to draw for --kind {kind}"
+                    + (" (the partially coupled solver records body accelerations only with a vehicle: "
+                       "give Omega or fv; forces need solver: coupled)" if kind != "deflections" else ""))
             if col == 0:
                 ylabel = "mid-span deflection [y*]" if kind == "midspan" else KINDS[kind][2]
                 if kind == "accelerations" and args.g:
@@ -191,7 +196,8 @@ def build(args, cube: Optional[gc.Cube] = None, other: Optional[gc.Cube] = None)
             if row == len(kinds) - 1:
                 ax.set_xlabel("τ = ω* t" if args.tau else "nondimensional time Vc τ / 2π (front pad, spans)",
                               fontsize=9)
-            ax.legend(fontsize=7, loc="best")
+            if any(not l.get_label().startswith("_") for l in ax.lines):
+                ax.legend(fontsize=7, loc="best")
     fig.suptitle(args.title or f"{cube.name}: time histories" + (f" vs {other.name}" if other else ""), fontsize=10)
     fig.tight_layout()
     payload = {

@@ -87,7 +87,7 @@ def build(args, cube: Optional[gc.Cube] = None):
             ax.axvspan(max(lo, 0.0), QUASI_STATIC_VC, color="0.9", zorder=0, label="quasi-static (Vc < 0.5)")
         if lo < RESONANCE_VC < hi:
             ax.axvline(RESONANCE_VC, color="0.4", ls=":", lw=1.2, zorder=0,
-                       label="first-mode resonance (Vc = 2)")
+                       label="first-mode resonance (Vc = 2)")._guideway_reference = True
         ax.set_xlim(lo, hi)
     ax.set_xlabel(f"{x_name}" + (f" [{xunit}]" if xunit else ""))
     ax.set_ylabel(f"{args.y}" + (f" [{yunit}]" if yunit else "") + (f"\n{var.long_name}" if var.long_name not in ("", args.y) else ""),

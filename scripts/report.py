@@ -5,14 +5,17 @@ Writes DIR/index.html (inline CSS, no scripts, no network) and the figures it sh
 next to it (relative links, so the folder can be copied or zipped):
 
 * the job (name, study, solver, provenance, the job text) and the counts of done/failed/pending;
-* the case table: for a design cube the design table (EI, area, height, f1, y_m/l_s, stress,
-  concrete per length, limiting frequency, comfort ratio), for a response cube the scalar outputs;
-* failed cases with their messages;
 * the figures the cube supports: material against span length (design), response curves of Ym
-  and Mtm, rms acceleration per harmonic over the comfort curve, and time histories.
+  and Mtm, rms acceleration per harmonic over the comfort curve, and time histories;
+* the case table (scrolls sideways inside the page when wide): for a design cube the design
+  table (EI, area, height, f1, y_m/l_s, stress, concrete per length, limiting frequency, comfort
+  ratio, iterations, converged), for a response cube its scalar outputs that any case computed,
+  each with its unit (the report's scale for nondimensional ones, e.g. [y*]), and the solver
+  that ran each case;
+* failed cases with their messages.
 
 Example:
-  /usr/bin/python3 scripts/report.py results/fig3-1.h5 -o results/fig3-1-report
+  /usr/bin/python3 scripts/report.py results/fig-3-1.h5 -o results/fig-3-1-report
 """
 
 from __future__ import annotations
@@ -38,7 +41,10 @@ CSS = """
 body { font-family: sans-serif; margin: 1.5em auto; max-width: 72em; color: #222; line-height: 1.4; }
 h1 { font-size: 1.4em; } h2 { font-size: 1.15em; border-bottom: 1px solid #ccc; margin-top: 1.6em; }
 table { border-collapse: collapse; font-size: 0.85em; }
+div.wide { max-width: 100%; overflow-x: auto; }
+table.cases { font-size: 0.78em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: right; }
+table.cases th { white-space: normal; vertical-align: bottom; }
 th { background: #f0f0f0; } td.text { text-align: left; }
 tr.failed td { background: #fde8e8; } tr.pending td { color: #888; }
 pre { background: #f6f6f6; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
@@ -93,12 +99,23 @@ def unit_of(si_unit: str, system: str) -> Tuple[str, float]:
     return gc.display_unit(si_unit, system)
 
 
+def scale_of(var: gc.Variable) -> str:
+    """The unit of a nondimensional output, from its long_name ("..., in y*" -> "y*"), else ""."""
+    if var.units not in ("", "1"):
+        return ""
+    head, sep, tail = var.long_name.rpartition(", in ")
+    return tail.strip() if sep and tail.strip() else ""
+
+
 def case_rows(cube: gc.Cube, system: str) -> Tuple[List[str], List[Tuple[str, List[str]]], int]:
     """(headings, [(row class, cells html)], cells omitted)."""
+    sweep = [d.name for d in cube.dims]
     if cube.study == "design":
         columns = [(n, h) for n, h in DESIGN_COLUMNS if n in cube.outputs]
     else:
-        columns = [(n, n) for n, v in cube.outputs.items() if v.dims == [d.name for d in cube.dims]]
+        # Scalar outputs that some case computed (an all-NaN column says nothing).
+        columns = [(n, n) for n, v in cube.outputs.items()
+                   if v.dims == sweep and np.isfinite(np.asarray(v.data, dtype=float)).any()]
     heads = []
     coords = [(d, c) for d in cube.dims for c in d.coords]
     for d, c in coords:
@@ -108,7 +125,11 @@ def case_rows(cube: gc.Cube, system: str) -> Tuple[List[str], List[Tuple[str, Li
         unit, _ = unit_of(cube.outputs[name].units, system)
         if name == "deflection_ratio":
             unit = ""
+        unit = unit or scale_of(cube.outputs[name]) or ("1" if cube.study != "design" else "")
         heads.append(esc(head) + (f" [{esc(unit)}]" if unit else ""))
+    response = cube.study != "design"
+    if response:
+        heads.append("solver_used")
     heads.append("status")
     rows = []
     total = 0
@@ -134,6 +155,8 @@ def case_rows(cube: gc.Cube, system: str) -> Tuple[List[str], List[Tuple[str, Li
             _, factor = unit_of(var.units, system)
             tds.append(f"<td>{fmt(v / factor)}</td>")
         status = int(cube.status[cell]) if cube.status.ndim else int(cube.status)
+        if response:
+            tds.append(f'<td class="text">{esc(cube.solver_of(index) if status == 1 else "")}</td>')
         word = {0: "pending", 1: "done", 2: "failed"}.get(status, str(status))
         tds.append(f'<td class="text">{word}</td>')
         rows.append(({0: "pending", 2: "failed"}.get(status, ""), tds))
@@ -190,6 +213,13 @@ def run_figure(module, extra: List[str], cube: gc.Cube, out: str, system: str, s
         argv.append("--svg")
     args = module.parser().parse_args(argv)
     fig, _ = module.build(args, cube)
+    try:
+        gc.check_every_panel_drawn(fig)
+    except gc.CubeError:
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
+        raise
     gc.save_figure(fig, out, svg)
     import matplotlib.pyplot as plt
 
@@ -215,24 +245,6 @@ def render(cube: gc.Cube, out_dir: str, system: str, svg: bool) -> str:
         parts.append(f"<tr><th>{esc(k)}</th><td>{esc(v)}</td></tr>")
     parts.append("</table>")
 
-    heads, rows, omitted = case_rows(cube, system)
-    parts.append("<h2>Design table</h2>" if cube.study == "design" else "<h2>Cases</h2>")
-    parts.append('<table class="cases"><tr>' + "".join(f"<th>{h}</th>" for h in heads) + "</tr>")
-    for cls, tds in rows:
-        parts.append(f'<tr class="{cls}">' + "".join(tds) + "</tr>")
-    parts.append("</table>")
-    if omitted:
-        parts.append(f'<p class="note">{omitted} more cases not listed.</p>')
-
-    failed = [(cube.case_id[cube.cell_tuple(i)], cube.error[cube.cell_tuple(i)], i)
-              for i in cube.cells() if cube.status[cube.cell_tuple(i)] == 2]
-    if failed:
-        parts.append("<h2>Failed cases</h2><ul>")
-        for cid, err, index in failed[:MAX_ROWS]:
-            where = ", ".join(cube.all_dims()[d].label(i, system) for d, i in index.items())
-            parts.append(f"<li><code>{esc(cid)}</code> ({esc(where)}): {esc(err)}</li>")
-        parts.append("</ul>")
-
     parts.append("<h2>Figures</h2>")
     figures = figure_jobs(cube, system)
     if not figures:
@@ -247,6 +259,24 @@ def render(cube: gc.Cube, out_dir: str, system: str, svg: bool) -> str:
         link = f' (<a href="{esc(stem)}.svg">SVG</a>)' if svg else ""
         parts.append(f'<figure><img src="{esc(png)}" alt="{esc(caption)}">'
                      f"<figcaption>{esc(caption)}{link}</figcaption></figure>")
+
+    heads, rows, omitted = case_rows(cube, system)
+    parts.append("<h2>Design table</h2>" if cube.study == "design" else "<h2>Cases</h2>")
+    parts.append('<div class="wide"><table class="cases"><tr>' + "".join(f"<th>{h}</th>" for h in heads) + "</tr>")
+    for cls, tds in rows:
+        parts.append(f'<tr class="{cls}">' + "".join(tds) + "</tr>")
+    parts.append("</table></div>")
+    if omitted:
+        parts.append(f'<p class="note">{omitted} more cases not listed.</p>')
+
+    failed = [(cube.case_id[cube.cell_tuple(i)], cube.error[cube.cell_tuple(i)], i)
+              for i in cube.cells() if cube.status[cube.cell_tuple(i)] == 2]
+    if failed:
+        parts.append("<h2>Failed cases</h2><ul>")
+        for cid, err, index in failed[:MAX_ROWS]:
+            where = ", ".join(cube.all_dims()[d].label(i, system) for d, i in index.items())
+            parts.append(f"<li><code>{esc(cid)}</code> ({esc(where)}): {esc(err)}</li>")
+        parts.append("</ul>")
 
     if "job_yaml" in cube.attrs:
         parts.append("<h2>Job file</h2><pre>" + esc(gc._text(cube.attrs["job_yaml"])) + "</pre>")

@@ -15,6 +15,7 @@ import html
 import html.parser
 import json
 import math
+import re
 import os
 import subprocess
 import sys
@@ -568,3 +569,173 @@ def test_reader_follows_the_contract_on_a_hand_written_cube(tmp_path):
     labels = [s["label"] for s in payload["series"]]
     assert labels == ["span_length=100 ft, section=twin_i_beam", "span_length=150 ft, section=box"]
     assert_same(arr(payload["series"][1]["y"]), ym[1], what="a failed cell stays a gap")
+
+
+# ----------------------------------------------------------------------------- issue 11.8
+
+
+@pytest.fixture(scope="module")
+def comfort_many(tmp_path_factory):
+    return engine_cube(tmp_path_factory, "plots-comfort-many")
+
+
+@pytest.fixture(scope="module")
+def hist_novehicle(tmp_path_factory):
+    return engine_cube(tmp_path_factory, "plots-histories-novehicle")
+
+
+def _built(module, argv):
+    args = module.parser().parse_args(argv)
+    fig, payload = module.build(args)
+    return fig, payload
+
+
+def test_comfort_many_cases_short_legend_distinct_colours_inside_the_figure(comfort_many, tmp_path):
+    """26 speeds gave 26 legend entries with repeating colours (C0..C9) and the comfort curve's
+    entry cut off at the figure edge: now one colour per case from a colormap with a colour bar,
+    a legend of the markers and the curve, and every legend entry inside the figure."""
+    import plot_comfort
+    import matplotlib.pyplot as plt
+
+    fig, payload = _built(plot_comfort, [str(comfort_many), "-o", str(tmp_path / "c.png")])
+    try:
+        assert len({s["label"].rsplit(",", 1)[0] for s in payload["series"]}) == 26
+        ax = fig.axes[0]
+        legend = ax.get_legend()
+        texts = [t.get_text() for t in legend.get_texts()]
+        assert len(texts) <= 10, texts
+        assert any("dot-tlv-1975" in t for t in texts), texts  # the comfort curve's entry
+        colours = {tuple(np.round(line.get_color() if not isinstance(line.get_color(), str)
+                                  else plt.matplotlib.colors.to_rgba(line.get_color()), 6))
+                   for line in ax.get_lines() if line.get_label().endswith((", front", ", rear"))}
+        assert len(colours) == 26, f"{len(colours)} distinct colours for 26 cases"
+        assert any(hasattr(a, "_colorbar") for a in fig.axes), "no colour bar for the cases"
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        fb = fig.bbox
+        lb = legend.get_window_extent(renderer)
+        assert lb.x0 >= fb.x0 - 1 and lb.x1 <= fb.x1 + 1 and lb.y0 >= fb.y0 - 1 and lb.y1 <= fb.y1 + 1, \
+            f"legend {lb} outside the figure {fb}"
+        for t in legend.get_texts():
+            tb = t.get_window_extent(renderer)
+            assert tb.x1 <= fb.x1 + 1, f"legend entry {t.get_text()!r} cut off at the right edge"
+    finally:
+        plt.close(fig)
+
+
+def test_comfort_harmonics_are_points_not_a_zigzag(comfort, tmp_path):
+    """Harmonics are separate frequencies: markers without a line joining them."""
+    import plot_comfort
+
+    import matplotlib.pyplot as plt
+
+    fig, _ = _built(plot_comfort, [str(comfort), "-o", str(tmp_path / "c.png")])
+    try:
+        series = [l for l in fig.axes[0].get_lines() if l.get_label().endswith((", front", ", rear"))]
+        assert len(series) == 10  # 5 speeds x front, rear
+        for line in series:
+            assert line.get_linestyle() in ("None", "none", ""), (line.get_label(), line.get_linestyle())
+            assert line.get_marker() not in (None, "None", "none", "")
+    finally:
+        plt.close(fig)
+
+
+def test_histories_without_accelerations_exit_nonzero_naming_why(hist_novehicle, tmp_path):
+    """`--kind deflections,accelerations --select k=3` on a cube without acceleration histories drew
+    empty acceleration panels and exited 0; now it exits 2 with the reason and writes nothing."""
+    out = tmp_path / "h.png"
+    r = script("plot_histories.py", hist_novehicle, "--kind", "deflections,accelerations", "--select", "k=3",
+               "-o", out, check=False)
+    assert r.returncode == 2, (r.returncode, r.stdout, r.stderr)
+    assert "accel_front" in r.stderr and "Omega" in r.stderr, r.stderr
+    assert not out.exists()
+    ok = script("plot_histories.py", hist_novehicle, "--kind", "deflections", "--select", "k=3", "-o", out)
+    assert ok.returncode == 0 and out.exists()
+
+
+def test_every_figure_script_refuses_an_empty_figure(failures, tmp_path):
+    """A panel with nothing finite in it is an error for every figure script (shared check)."""
+    import guideway_cube as gc
+    import matplotlib.pyplot as plt
+
+    fig, (a, b) = plt.subplots(1, 2)
+    a.plot([0, 1], [1, 2])
+    b.plot([0, 1], [np.nan, np.nan])
+    b.set_title("accelerations")
+    gc.reference_line(b, 0.0)
+    with pytest.raises(gc.CubeError, match="accelerations"):
+        gc.check_every_panel_drawn(fig)
+    plt.close(fig)
+    # The failed cube's second case: plot_comfort needs rms outputs the job did not ask for.
+    r = script("plot_comfort.py", failures, "-o", tmp_path / "c.png", check=False)
+    assert r.returncode == 2 and r.stderr.startswith("error:"), (r.returncode, r.stderr)
+
+
+class _Tables(html.parser.HTMLParser):
+    """Tables of a page: [(classes of the enclosing div, table class, [heading texts])], and the
+    order of the h2 headings."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables, self.h2, self._div, self._in_th, self._in_h2, self._cur = [], [], [], False, False, None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "div":
+            self._div.append(a.get("class", ""))
+        elif tag == "table":
+            self._cur = (self._div[-1] if self._div else "", a.get("class", ""), [])
+            self.tables.append(self._cur)
+        elif tag == "th":
+            self._in_th = True
+            if self._cur is not None:
+                self._cur[2].append("")
+        elif tag == "h2":
+            self._in_h2 = True
+            self.h2.append("")
+
+    def handle_endtag(self, tag):
+        if tag == "div" and self._div:
+            self._div.pop()
+        elif tag == "th":
+            self._in_th = False
+        elif tag == "h2":
+            self._in_h2 = False
+
+    def handle_data(self, data):
+        if self._in_th and self._cur is not None:
+            self._cur[2][-1] += data
+        if self._in_h2:
+            self.h2[-1] += data
+
+
+def _report(cube, out):
+    script("report.py", cube, "-o", out)
+    page = (Path(out) / "index.html").read_text()
+    p = _Tables()
+    p.feed(page)
+    return page, p
+
+
+def test_report_design_table_fits_the_page(design, tmp_path):
+    """The design table was wider than the page and its `converged` column clipped: it now sits in
+    a block that scrolls sideways inside the page (CSS overflow-x: auto), every column present."""
+    page, p = _report(design, tmp_path / "r")
+    cases = [t for t in p.tables if t[1] == "cases"]
+    assert len(cases) == 1
+    div, _, heads = cases[0]
+    assert div == "wide", div
+    assert re.search(r"div\.wide\s*\{[^}]*overflow-x:\s*auto", page), "no sideways scrolling for wide tables"
+    assert re.search(r"div\.wide\s*\{[^}]*max-width:\s*100%", page)
+    assert heads[-2:] == ["converged", "status"], heads
+
+
+def test_report_response_table_has_units_solver_and_follows_the_figures(fig31, tmp_path):
+    """Response tables had no units and no solver_used column and came before the figures."""
+    page, p = _report(fig31, tmp_path / "r")
+    heads = [t for t in p.tables if t[1] == "cases"][0][2]
+    assert "Ym [y*]" in heads and "Mtm [2 W l_s / pi^2]" in heads, heads
+    assert "solver_used" in heads, heads
+    assert not [h for h in heads if h.startswith("Ym_m")], "all-NaN SI companions are left out: " + str(heads)
+    assert p.h2.index("Figures") < p.h2.index("Cases"), p.h2
+    assert page.index("<h2>Figures</h2>") < page.index('<table class="cases">')
