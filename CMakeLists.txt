@@ -52,6 +52,17 @@ add_executable(guideway ${GUIDEWAY_CLI_SOURCES})
 target_link_libraries(guideway PRIVATE guideway_core CLI11::CLI11 guideway_warnings)
 set_target_properties(guideway PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# `cmake --install BUILD_DIR [--prefix P]` puts guideway on the PATH (P/bin, default /usr/local)
+# and the job files, plotting scripts and docs under P/share/guideway (docs/first-run.md).
+include(GNUInstallDirs)
+install(TARGETS guideway RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/sweeps ${CMAKE_SOURCE_DIR}/docs
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/guideway)
+install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/schemas/job.schema.json
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/guideway)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/guideway/scripts
+        FILES_MATCHING PATTERN "*.py")
+
 if(GUIDEWAY_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

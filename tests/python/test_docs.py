@@ -314,3 +314,59 @@ def test_every_help_example_runs(tmp_path):
                                capture_output=True, timeout=TIMEOUT)
     problems = run_all(commands, cwd, env)
     assert not problems, "\n\n".join(problems)
+
+
+# ----------------------------------------------------------------------------- first run (11.7)
+
+
+def test_cmake_install_puts_guideway_on_the_path(tmp_path):
+    """`cmake --install` (README, docs/first-run.md) installs a working guideway into PREFIX/bin."""
+    binary = Path(guideway_binary()).resolve()
+    build = binary.parent
+    if not (build / "CMakeCache.txt").exists():
+        pytest.skip(f"{binary} is not in a CMake build tree")
+    prefix = tmp_path / "prefix"
+    r = subprocess.run(["cmake", "--install", str(build), "--prefix", str(prefix)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    installed = prefix / "bin" / "guideway"
+    assert installed.is_file() and os.access(installed, os.X_OK)
+    env = dict(os.environ, PATH=f"{prefix / 'bin'}:/usr/bin:/bin")
+    share = prefix / "share" / "guideway"
+    r = subprocess.run(["guideway", "validate", str(share / "sweeps" / "tables-5-2-to-5-4.yaml")],
+                       env=env, cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "ok (54 cases" in r.stdout + r.stderr  # Tables 5.2-5.4: 54 designs
+    assert (share / "scripts" / "plot_comfort.py").is_file()
+    assert (share / "docs" / "first-run.md").is_file()
+
+
+def test_the_main_job_builds_the_program_only(tmp_path):
+    """scripts/design-tables.sh configures without tests and benchmarks and builds one target."""
+    text = (ROOT / "scripts" / "design-tables.sh").read_text()
+    configure = re.search(r"^cmake -S \. -B (\S+)(.*?)(?:>/dev/null)?$", text.replace("\\\n", " "), re.M)
+    assert configure, "design-tables.sh must configure its own build tree with cmake -S . -B DIR"
+    assert re.search(rf"^cmake --build {re.escape(configure.group(1))} --target guideway\b", text, re.M)
+    build = tmp_path / "main"
+    args = configure.group(2).split()
+    r = subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), *args], capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    def query(target):  # ninja's view of a target: fails for a target that does not exist
+        return subprocess.run(["ninja", "-C", str(build), "-t", "query", target],
+                              capture_output=True, text=True, timeout=60)
+
+    assert query("guideway").returncode == 0, query("guideway").stderr
+    for other in ("guideway_tests", "guideway_bench"):
+        assert query(other).returncode != 0, f"{other} is configured in the main job's build tree"
+    assert "tests/unit" not in (build / "build.ninja").read_text()
+
+
+def test_install_deps_installs_only_used_packages():
+    """libfmt-dev was installed and never used (issue 11.10): no source includes fmt."""
+    deps = (ROOT / "scripts" / "install-deps.sh").read_text()
+    assert "libfmt-dev" not in deps
+    for src in [*ROOT.glob("engine/**/*.cpp"), *ROOT.glob("engine/**/*.h"), *ROOT.glob("tests/unit/*.cpp")]:
+        assert "<fmt/" not in src.read_text(), src
+    build_only = re.search(r"BUILD_PACKAGES=\((.*?)\)", deps, re.S).group(1).split()
+    assert not [p for p in build_only if "gtest" in p or "benchmark" in p or "slurm" in p], build_only
