@@ -275,15 +275,16 @@ std::string render_comfort_check(const Cube& cube, const TableOptions& o) {
     for (std::size_t d = 0; d < cube.dims.size(); ++d)
       for (const auto& c : cube.dims[d].coords) f.push_back(coordinate_parts(c, index[d], us).first);
     const double r = ratio->data.at(cell);
-    if (cube.status.at(cell) != 1 || std::isnan(r)) {
+    const int h = std::isnan(r) ? 0 : static_cast<int>(std::lround(lim->data.at(cell)));
+    if (cube.status.at(cell) != 1 || std::isnan(r) || h < 1 || static_cast<std::size_t>(h) > H) {
       ++not_done;
       const std::string why = cube.status.at(cell) == 2 ? "failed: " + cube.error.at(cell)
                               : cube.status.at(cell) == 0 ? "pending"
+                              : (!std::isnan(r) && r == 0) ? "ok (no acceleration)"
                                                            : "not evaluated";
       for (int i = 0; i < 5; ++i) f.push_back(csv ? "" : "-");
       f.push_back(why);
     } else {
-      const int h = static_cast<int>(std::lround(lim->data.at(cell)));
       const std::size_t at = cell * H + static_cast<std::size_t>(h - 1);
       const double rms = std::max(front->data.at(at), rear->data.at(at));
       const double limit = allowed->data.at(at) / kStandardGravity;
