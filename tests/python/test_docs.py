@@ -370,3 +370,41 @@ def test_install_deps_installs_only_used_packages():
         assert "<fmt/" not in src.read_text(), src
     build_only = re.search(r"BUILD_PACKAGES=\((.*?)\)", deps, re.S).group(1).split()
     assert not [p for p in build_only if "gtest" in p or "benchmark" in p or "slurm" in p], build_only
+
+
+# ----------------------------------------------------------------------------- references
+
+
+def _doc_texts():
+    return [(d, d.read_text()) for d in DOCS]
+
+
+def test_every_linked_or_named_page_exists():
+    """Links and page names in the docs point at files of this repository (design.md and
+    coupled.md named physics.md, plots.md and design.md contract.md, which the project does not
+    have)."""
+    missing = []
+    pages = {p.name for p in DOCS} | {p.name for p in ROOT.glob("*.md")} | {
+        p.name for p in ROOT.rglob("*.md") if ".git" not in p.parts and "build" not in p.parts}
+    for doc, text in _doc_texts():
+        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", text):
+            if re.match(r"^[a-z]+://", target):
+                continue
+            if not (doc.parent / target).exists():
+                missing.append(f"{doc.relative_to(ROOT)}: link to {target}")
+        for name in set(re.findall(r"(?<![\w/.-])([\w-]+\.md)\b", text)):
+            if name not in pages:
+                missing.append(f"{doc.relative_to(ROOT)}: names {name}")
+    assert not missing, "\n".join(missing)
+
+
+def test_every_named_job_file_exists():
+    """`sweeps/fig3-1.yaml` was named in help texts and scale-out.md; the file is fig-3-1.yaml."""
+    binary = guideway_binary()
+    texts = _doc_texts() + [(Path(n), t) for n, t in help_texts(binary).items()]
+    missing = []
+    for where, text in texts:
+        for path in set(re.findall(r"\b((?:sweeps|tests/data/jobs)/[\w.-]+\.yaml)\b", text)):
+            if not (ROOT / path).exists():
+                missing.append(f"{where}: {path}")
+    assert not missing, "\n".join(missing)
