@@ -156,8 +156,10 @@ def help_texts(binary):
     subs = re.findall(r"^  ([a-z]+) {2,}", top.split("Subcommands:")[-1], flags=re.M)
     texts = {"guideway --help": top}
     for sub in subs:
-        texts[f"guideway {sub} --help"] = subprocess.run(
-            [binary, sub, "--help"], capture_output=True, text=True, timeout=60).stdout
+        r = subprocess.run([binary, sub, "--help"], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 0, f"guideway {sub} --help exited {r.returncode}: {r.stderr}"
+        texts[f"guideway {sub} --help"] = r.stdout
+    assert len(texts) >= 9, sorted(texts)  # guideway and its 8 commands (contract.md)
     return texts
 
 
