@@ -22,8 +22,9 @@ CLI::App* add_validate_command(CLI::App& app, Action& action) {
       "Example:\n"
       "  $ guideway validate sweeps/fig-3-1.yaml\n"
       "  sweeps/fig-3-1.yaml: ok (476 cases in 3 dimensions)\n"
-      "  $ guideway validate bad.yaml\n"
-      "  bad.yaml:6:5: fixed.spn_length: unknown parameter \"spn_length\"; did you mean \"span_length\"?");
+      "  $ guideway validate tests/data/jobs/bad-unknown-key.yaml      # exits 2\n"
+      "  tests/data/jobs/bad-unknown-key.yaml:7:3: fixed.spn_length: unknown parameter \"spn_length\"; "
+      "did you mean \"span_length\"?");
   auto path = std::make_shared<std::string>();
   auto opts = std::make_shared<JobOptions>();
   sub->add_option("JOB", *path, "job file (YAML)")->required();
