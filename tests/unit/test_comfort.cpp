@@ -30,8 +30,8 @@ TEST(Comfort, DotTlv1975Reconstruction) {
   for (double f : {3.0, 5.0, 12.0}) EXPECT_NEAR(c.permissible_rms(f), 0.040 * g, 1e-12);
   EXPECT_NEAR(c.permissible_rms(0.75), 0.080 * g, 1e-12);
   EXPECT_NEAR(c.permissible_rms(24.0), 0.080 * g, 1e-12);
-  // Seed Step 4 reads 0.045 g off Fig. 4.1 at 2.2 Hz; the reconstruction gives 0.0467 g.
-  EXPECT_NEAR(c.permissible_rms(2.2) / g / 0.045, 1.0, 0.04);
+  // Seed Step 4 reads 0.045 g off Fig. 4.1 at 2.2 Hz (a plot read to about 5 %); ours 0.0467 g.
+  EXPECT_NEAR(c.permissible_rms(2.2) / g / 0.045, 1.0, 0.05);
 }
 
 // ISO 2631:1974, a_z: 1 h fatigue-decreased proficiency 1.18 m/s^2 in 4-8 Hz, reduced comfort
