@@ -4,6 +4,10 @@
 // the timed loop, as a sweep does.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
 #include "guideway/coupled.h"
 
 namespace {
@@ -34,6 +38,16 @@ void BM_Coupled(benchmark::State& state) {
     benchmark::DoNotOptimize(r.peak_accel_front);
   }
   state.counters["crossings"] = crossings;
+  // Result check (scripts/bench-check.sh): largest relative deviation of Ym, the peak
+  // accelerations and the force variation from the converged reference (2x finer steps).
+  auto fine = p;
+  fine.steps_per_span = 2 * p.steps_per_span;
+  const auto a = guideway::solve_coupled(modes, p), b = guideway::solve_coupled(modes, fine);
+  double err = 0;
+  for (auto [x, y] : {std::pair{a.Ym, b.Ym}, {a.peak_accel_front, b.peak_accel_front},
+                      {a.peak_accel_rear, b.peak_accel_rear}, {a.force_variation, b.force_variation}})
+    err = std::max(err, std::abs(x - y) / std::abs(y));
+  state.counters["ref_rel_err"] = err;
 }
 
 BENCHMARK(BM_Coupled)

@@ -4,6 +4,8 @@
 //      --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "guideway/design.h"
@@ -44,6 +46,15 @@ void BM_DesignCase(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
   }
   state.counters["evaluations"] = evaluations;
+  // Result check (scripts/bench-check.sh): relative deviation of EI and f1 from the converged
+  // reference (the same design at 4x finer solver steps).
+  guideway::ParamSet fine = ps;
+  fine["steps_per_span"] = 1024.0;
+  const auto a = guideway::run_design_case(ps, false), b = guideway::run_design_case(fine, false);
+  double err = 0;
+  for (const char* name : {"EI", "f1"})
+    err = std::max(err, std::abs(a.outputs.at(name).front() / b.outputs.at(name).front() - 1.0));
+  state.counters["ref_rel_err"] = err;
 }
 BENCHMARK(BM_DesignCase)
     ->ArgNames({"k", "span_ft"})

@@ -4,6 +4,10 @@
 //      --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
 #include "guideway/constant_force.h"
 
 namespace {
@@ -27,6 +31,16 @@ void BM_PartialCase(benchmark::State& state) {
   const int modes = static_cast<int>(state.range(1));
   const guideway::PartialProblem p = reference_case(k, modes);
   for (auto _ : state) benchmark::DoNotOptimize(guideway::solve_partial(p));
+  // Result check (scripts/bench-check.sh): largest relative deviation of Ym, Mtm and the peak
+  // accelerations from the converged reference (the same case at 4x finer steps).
+  auto fine = p;
+  fine.steps_per_span = 4 * p.steps_per_span;
+  const auto a = guideway::solve_partial(p), b = guideway::solve_partial(fine);
+  double err = 0;
+  for (auto [x, y] : {std::pair{a.Ym, b.Ym}, {a.Mtm, b.Mtm}, {a.peak_accel_front, b.peak_accel_front},
+                      {a.peak_accel_rear, b.peak_accel_rear}})
+    err = std::max(err, std::abs(x - y) / std::abs(y));
+  state.counters["ref_rel_err"] = err;
 }
 BENCHMARK(BM_PartialCase)
     ->ArgNames({"k", "modes"})

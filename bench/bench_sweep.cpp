@@ -8,11 +8,14 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include "guideway/job.h"
+#include "guideway/journal.h"
 #include "guideway/study.h"
 #include "guideway/sweep.h"
 
@@ -80,6 +83,31 @@ std::filesystem::path scratch(const char* tag) {
   return dir;
 }
 
+// Largest relative deviation between the journal's stored outputs and a direct call of `fn`, over
+// nine cases spread through the sweep (1 if a sampled case is missing from the journal).
+double stored_vs_direct(const Job& job, const std::filesystem::path& output, const CaseFunction& fn) {
+  const auto journal = Journal::open_read(output.string() + ".journal");
+  const std::size_t n = job.case_count();
+  double err = 0;
+  for (std::size_t i = 0; i < 9; ++i) {
+    const std::size_t flat = i * (n - 1) / 8;
+    const Journal::Entry* e = journal->find(job.case_id(flat));
+    if (e == nullptr) return 1.0;
+    const CaseRecord stored = journal->read_at(e->offset);
+    const CaseResult direct = fn(job.case_spec(flat));
+    for (const auto& [name, values] : direct.outputs) {
+      const auto it = stored.outputs.find(name);
+      if (it == stored.outputs.end() || it->second.size() != values.size()) return 1.0;
+      for (std::size_t j = 0; j < values.size(); ++j) {
+        const double a = it->second[j], b = values[j];
+        if (std::isnan(a) && std::isnan(b)) continue;
+        err = std::max(err, std::abs(a - b) / std::max(std::abs(b), 1e-300));
+      }
+    }
+  }
+  return err;
+}
+
 void run_bench(benchmark::State& state, const CaseFunction& fn, const char* tag,
                const char* job_text = kJob) {
   const Job job = parse_job(job_text, "bench.yaml");
@@ -93,10 +121,11 @@ void run_bench(benchmark::State& state, const CaseFunction& fn, const char* tag,
   o.log = &log;
   o.catalogue = outputs_for(job.study);
   double total = 0, journal = 0, encode = 0, cube = 0;
-  std::size_t cases = 0;
+  std::size_t cases = 0, incomplete = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const SweepSummary s = run_sweep(job, o, fn);
+    incomplete += s.planned - s.done;
     total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     journal += s.journal_seconds;  // appends and cube filling, in the writer
     encode += s.encode_seconds;    // encoding records, in the workers
@@ -109,6 +138,10 @@ void run_bench(benchmark::State& state, const CaseFunction& fn, const char* tag,
   // and filling the cube, and writing it.
   state.counters["storage_frac"] = (journal + encode + cube) / (total * static_cast<double>(o.jobs));
   state.counters["us_per_case"] = 1e6 * total / static_cast<double>(cases);
+  // Result check (scripts/bench-check.sh): every planned case done, and the stored outputs of
+  // sampled cases equal to the case function called directly (largest relative deviation).
+  state.counters["incomplete"] = static_cast<double>(incomplete);
+  state.counters["ref_rel_err"] = stored_vs_direct(job, o.output, fn);
   std::filesystem::remove_all(dir);
 }
 
