@@ -15,6 +15,7 @@ endif()
 
 option(GUIDEWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GUIDEWAY_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(GUIDEWAY_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; see the fuzz preset)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -74,4 +75,8 @@ if(GUIDEWAY_BUILD_BENCH)
     add_executable(guideway_bench ${GUIDEWAY_BENCH_SOURCES})
     target_link_libraries(guideway_bench PRIVATE guideway_core benchmark::benchmark benchmark::benchmark_main)
   endif()
+endif()
+
+if(GUIDEWAY_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

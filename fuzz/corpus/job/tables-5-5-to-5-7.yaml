@@ -1,0 +1,24 @@
+description: Seed Tables 5.5-5.7 - guideway designs for 300 mph, three vehicles of Table 5.1 x 1-3 spans x f_v 1/2 Hz x 50/100/150 ft (54 designs)
+guideway: 1
+name: tables-5-5-to-5-7
+study: design
+fixed:
+  speed: 300 mph
+  xi_v: 0.25
+  K: 10
+  Mu: 0
+  Iv: 1
+  E: 5e6 psi
+  density: 150 lb/ft^3
+  xi_m: 0
+  section: twin_i_beam
+  comfort: dot-tlv-1975
+sweep:
+  - zip:            # the vehicles of Table 5.1: cushions along 75 % of the length
+      weight: [40000 lb, 80000 lb, 120000 lb]
+      pad_length: [15 ft, 30 ft, 45 ft]
+      attachment_length: [25 ft, 50 ft, 75 ft]
+  - grid:
+      k: [1, 2, 3]
+      fv: [1 Hz, 2 Hz]
+      span_length: [50 ft, 100 ft, 150 ft]
