@@ -389,7 +389,10 @@ class Cube:
                 if len(guess) != ds.ndim:
                     raise CubeError(f"{path}: cannot tell the dimensions of /{key}")
                 vdims = guess
-            return Variable(key, np.asarray(ds[()], dtype=float), list(vdims),
+            data = np.asarray(ds[()], dtype=float)
+            if ds.dtype.kind in "iu" and "_FillValue" in ds.attrs:  # integer outputs: fill -> NaN
+                data[np.asarray(ds[()]) == ds.attrs["_FillValue"]] = np.nan
+            return Variable(key, data, list(vdims),
                             _text(ds.attrs.get("units", "1")), _text(ds.attrs.get("long_name", "")))
 
         hist_names = set(hist_group.keys()) if isinstance(hist_group, h5py.Group) else set()
@@ -399,8 +402,8 @@ class Cube:
                 continue
             if key in coord_names:
                 continue  # a swept key (one HDF5 path cannot be both a coordinate and an output)
-            if ds.dtype.kind != "f":
-                continue
+            if ds.dtype.kind not in "fiu" or ds.ndim == 0 or key == "status":
+                continue  # text, and the fixed parameters' scalar coordinates
             outputs[key] = read_variable(key, ds)
         histories: Dict[str, Variable] = {}
         for key in sorted(hist_names):

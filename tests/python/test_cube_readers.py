@@ -159,3 +159,70 @@ def test_status_command_reads_journal_and_cube(sweep_cube):
                           timeout=60)
     assert proc.returncode == 0
     assert "24 done, 0 failed, 0 pending of 24" in proc.stdout
+
+
+DESIGN_JOB = """guideway: 1
+name: design-small
+study: design
+fixed:
+  weight: 80000 lb
+  pad_length: 30 ft
+  attachment_length: 50 ft
+  fv: 1 Hz
+  xi_v: 0.25
+  K: 10
+  Mu: 0
+  Iv: 1
+  span_length: 100 ft
+  E: 5e6 psi
+  density: 150 lb/ft^3
+  xi_m: 0
+  section: twin_i_beam
+  comfort: dot-tlv-1975
+sweep:
+  - grid:
+      speed: [150 mph, 300 mph]
+      k: [1, 3]
+"""
+
+
+def test_cube_is_self_describing_cf_with_fixed_parameters_and_integers(tmp_path):
+    """Issue 11 item 5 (the cube side): CF Conventions, title and history; fixed parameters as
+    scalar coordinates that to_dataframe() carries as columns; integer quantities as int64; a
+    real long_name and units on every numeric coordinate."""
+    job, path = run_job(tmp_path, DESIGN_JOB, "design-small")
+    with h5py.File(path, "r") as f:
+        assert f.attrs["Conventions"] == "CF-1.8"
+        assert "design-small" in f.attrs["title"]
+        assert "guideway" in f.attrs["history"] and " run " in f.attrs["history"]
+        for name in ("k", "iterations", "converged", "limiting_harmonic"):
+            assert f[name].dtype == np.int64, name
+        assert f["status"].dtype == np.uint8
+        assert set(np.unique(f["converged"][...])) <= {0, 1}
+        # Fixed parameters: scalar datasets in SI with units (80,000 lb = 355.86 kN).
+        assert f["weight"].shape == () and f["weight"].attrs["units"] == "N"
+        np.testing.assert_allclose(f["weight"][()], 80000 * 4.4482216152605, rtol=1e-12)
+        assert f["section"][()].decode() == "twin_i_beam"
+        for name in ("speed", "k", "weight", "span_length", "harmonic"):
+            ln = f[name].attrs["long_name"]
+            ln = ln.decode() if isinstance(ln, bytes) else ln
+            assert ln and ln != name, (name, ln)
+            assert "units" in f[name].attrs, name
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds.attrs["Conventions"] == "CF-1.8"
+        assert "weight" in ds.coords and "span_length" in ds.coords
+        df = ds[["EI", "f1", "iterations"]].to_dataframe().reset_index()
+        assert len(df) == 4  # one row per case
+        for column in ("speed", "k", "weight", "span_length", "E", "EI", "iterations"):
+            assert column in df.columns, column
+        assert (df["weight"] == ds["weight"].values).all()
+
+
+def test_ncdump_shows_the_conventions(sweep_cube):
+    _, path = sweep_cube
+    ncdump = shutil.which("ncdump")
+    if ncdump is None:
+        pytest.skip("ncdump not installed (apt-get install netcdf-bin)")
+    out = subprocess.run([ncdump, "-h", str(path)], capture_output=True, text=True, timeout=60).stdout
+    assert ':Conventions = "CF-1.8"' in out
+    assert "int64 k(k) ;" in out and "double La ;" in out

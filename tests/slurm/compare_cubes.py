@@ -4,7 +4,7 @@
 Usage: compare_cubes.py A.h5 B.h5
 Every dataset (path, shape, dtype, and the bytes of its data; NaN equal to NaN of the same bits)
 and every dataset attribute must be identical, and so must the root attributes except those that
-record when and how a file was written (`created`; `shard` of a part; `journal_end`, the size of
+record when and how a file was written (`created`, `history`; `shard` of a part; `journal_end`, the size of
 the journal a single run assembled it from, which a merged cube does not have). Contract: a merged cube is
 the cube a single machine writes (contract.md "guideway merge", issue 6). Exit 0 if identical,
 1 (listing every difference) otherwise.
@@ -15,7 +15,7 @@ import h5py
 import numpy as np
 
 # Root attributes allowed to differ between a merged cube and a single-machine run.
-VOLATILE_ROOT_ATTRS = {"created", "shard", "journal_end"}
+VOLATILE_ROOT_ATTRS = {"created", "shard", "journal_end", "history"}
 
 
 def datasets(f):

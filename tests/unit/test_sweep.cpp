@@ -63,9 +63,12 @@ void expect_identical_files(const std::filesystem::path& a, const std::filesyste
           << x.outputs[i].name << "[" << k << "]";
   }
   auto ax = x.attrs, ay = y.attrs;
-  ax.erase("created");
-  ay.erase("created");
+  for (const char* volatile_key : {"created", "history"}) {  // when and how it was written
+    ax.erase(volatile_key);
+    ay.erase(volatile_key);
+  }
   EXPECT_EQ(ax, ay);
+  EXPECT_EQ(x.journal_records, y.journal_records);  // resumable alike
 }
 
 }  // namespace

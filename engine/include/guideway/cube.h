@@ -9,7 +9,11 @@
 //   /status           uint8 [sweep dims], 0 pending 1 done 2 failed (`flag_values`, `flag_meanings`)
 //   /case_id, /error, /solver_used   vlen strings [sweep dims]
 //   /histories/<name> float64 [sweep dims..., sample] with /histories/sample 0..m-1 (when asked)
-//   root attributes   guideway_format=1, engine_version, git_commit, job_sha256, job_yaml, created
+//   /<fixed key>      scalar coordinate per fixed parameter (SI value, `units`, `long_name`)
+//   /guideway/journal_records  the cases' journal records (resume from the cube alone)
+//   Integer quantities (k, modes, harmonics, iterations, converged, limiting_harmonic, verdicts)
+//   are int64, with _FillValue -1 where a cell has no value.
+//   root attributes   Conventions="CF-1.8", title, history, guideway_format=1, engine_version, git_commit, job_sha256, job_yaml, created
 //                     (ISO 8601 UTC), study, solver, job_name; shard parts add shard ("I/N").
 //
 // A cube is written to OUT.h5.tmp-<pid> and rename(2)d into place, so a reader never sees a half
@@ -62,6 +66,9 @@ struct CubeVariable {
 
 struct Cube {
   std::vector<CubeDim> dims;
+  // The job's fixed parameters as CF scalar coordinates (`/<key>`, listed in every variable's
+  // `coordinates`), except a key that is also an output's or a dimension's name.
+  std::vector<CubeCoordinate> fixed;
   std::size_t harmonic = 0;  // trailing lengths; 0 = no such dimension
   std::size_t span = 0;
   std::size_t sample = 0;

@@ -75,6 +75,42 @@ std::string iso8601_utc_now() {
   return buf;
 }
 
+// Integer quantities: written as int64 when every finite value is a whole number.
+bool integer_quantity(const std::string& name) {
+  static const std::set<std::string, std::less<>> names = {
+      "k", "modes", "harmonics", "iterations", "converged", "limiting_harmonic",
+      "comfort_ok", "deck_accel_ok", "cars"};
+  if (names.count(name) > 0) return true;
+  const ParamInfo* info = find_parameter(name);
+  return info != nullptr && info->quantity == Quantity::Integer;
+}
+
+constexpr std::int64_t kIntFill = -1;
+
+// The int64 form of `v` when it is an integer quantity of whole numbers (NaN -> fill), else empty.
+bool as_integers(const std::string& name, const std::vector<double>& v, std::vector<std::int64_t>& out,
+                 bool& any_missing) {
+  if (!integer_quantity(name)) return false;
+  out.clear();
+  any_missing = false;
+  out.reserve(v.size());
+  for (double x : v) {
+    if (std::isnan(x)) {
+      out.push_back(kIntFill);
+      any_missing = true;
+      continue;
+    }
+    if (!std::isfinite(x) || x != std::floor(x) || x < 0 || x > 9.0e15) return false;
+    out.push_back(static_cast<std::int64_t>(x));
+  }
+  return true;
+}
+
+std::string long_name_of_parameter(const std::string& name) {
+  const ParamInfo* info = find_parameter(name);
+  return info != nullptr && !info->description.empty() ? info->description : name;
+}
+
 std::string units_of_parameter(const std::string& name) {
   const ParamInfo* info = find_parameter(name);
   if (info == nullptr) return "1";
@@ -156,6 +192,16 @@ CubeBuilder::CubeBuilder(const Job& job, const Plan& plan, const std::vector<Out
     cube.dims.push_back(std::move(cd));
   }
   cells_ = plan.ids.size();
+  {
+    std::set<std::string> taken;
+    for (const auto& d : cube.dims) {
+      taken.insert(d.name);
+      for (const auto& c : d.coords) taken.insert(c.name);
+    }
+    for (const auto& info : catalogue) taken.insert(info.name);
+    for (const auto& [key, value] : job.fixed)
+      if (taken.count(key) == 0) cube.fixed.push_back(coordinate_of(key, {value}));
+  }
 
   // Which outputs: the requested ones, else the study's (coupled-only ones only when the
   // coupled solver may run).
@@ -330,6 +376,9 @@ Cube CubeBuilder::finish(const Journal& journal) {
   cube.attrs["job_yaml"] = job.yaml_text;
   cube.attrs["job_name"] = job.name;
   cube.attrs["created"] = iso8601_utc_now();
+  cube.attrs["Conventions"] = "CF-1.8";
+  cube.attrs["title"] = "guideway " + job.study + " study '" + job.name + "'";
+  cube.attrs["history"] = cube.attrs["created"] + " guideway " + engine_version() + " run " + job.path;
   cube.attrs["study"] = job.study;
   cube.attrs["solver"] = job.solver;
   cube.attrs["journal_end"] = std::to_string(journal.end_offset());
@@ -365,6 +414,18 @@ std::vector<std::int64_t> iota64(std::size_t n, std::int64_t first) {
   return v;
 }
 
+// A numeric dataset: int64 for integer quantities of whole numbers (with _FillValue when some
+// cell has none), else float64.
+h5::Node write_numbers(const h5::Node& where, const std::string& name, const std::vector<std::size_t>& dims,
+                       const std::vector<double>& data) {
+  std::vector<std::int64_t> ints;
+  bool missing = false;
+  if (!as_integers(name, data, ints, missing)) return where.write_doubles(name, dims, data);
+  h5::Node d = where.write_int64(name, dims, ints);
+  if (missing) d.set_attr("_FillValue", kIntFill);
+  return d;
+}
+
 void write_cube_contents(const h5::Node& file, const Cube& cube) {
   const std::vector<std::size_t> shape = cube.shape();
 
@@ -375,10 +436,10 @@ void write_cube_contents(const h5::Node& file, const Cube& cube) {
     if (!d.indexed) {
       const CubeCoordinate& c = d.coords.front();
       h5::Node s = c.text ? file.write_strings(d.name, {d.size}, c.texts)
-                          : file.write_doubles(d.name, {d.size}, c.numbers);
+                          : write_numbers(file, d.name, {d.size}, c.numbers);
       s.make_scale(d.name);
       if (!c.text) s.set_attr("units", c.units);
-      s.set_attr("long_name", d.name);
+      s.set_attr("long_name", long_name_of_parameter(d.name));
       scales.push_back(std::move(s));
       continue;
     }
@@ -391,9 +452,9 @@ void write_cube_contents(const h5::Node& file, const Cube& cube) {
     s.set_attr("guideway_members", join(members));
     for (const auto& c : d.coords) {
       h5::Node m = c.text ? file.write_strings(c.name, {d.size}, c.texts)
-                          : file.write_doubles(c.name, {d.size}, c.numbers);
+                          : write_numbers(file, c.name, {d.size}, c.numbers);
       if (!c.text) m.set_attr("units", c.units);
-      m.set_attr("long_name", c.name);
+      m.set_attr("long_name", long_name_of_parameter(c.name));
       m.attach_scale(s, 0);
     }
     scales.push_back(std::move(s));
@@ -403,17 +464,29 @@ void write_cube_contents(const h5::Node& file, const Cube& cube) {
     h5::Node s = where.write_int64(trailing_name(t), {n}, iota64(n, first));
     s.make_scale(trailing_name(t));
     s.set_attr("units", std::string("1"));
+    s.set_attr("long_name", std::string(t == TrailingDim::Harmonic ? "harmonic number (Fourier term)"
+                                        : t == TrailingDim::Span   ? "span number within the unit"
+                                                                   : "sample index of the time history"));
     return s;
   };
   h5::Node harmonic_scale, span_scale;
   if (cube.harmonic > 0) harmonic_scale = trailing_scale(file, TrailingDim::Harmonic, cube.harmonic, 1);
   if (cube.span > 0) span_scale = trailing_scale(file, TrailingDim::Span, cube.span, 1);
 
-  // Zip/list members as CF auxiliary coordinates, so xarray lists them under coords.
+  // Zip/list members and fixed parameters as CF auxiliary coordinates, so xarray lists them
+  // under coords (and to_dataframe() has a column for each).
   std::vector<std::string> aux;
   for (const auto& d : cube.dims)
     if (d.indexed)
       for (const auto& c : d.coords) aux.push_back(c.name);
+  std::vector<std::string> fixed_names;
+  for (const auto& c : cube.fixed) {
+    h5::Node f = c.text ? file.write_strings(c.name, {}, c.texts) : write_numbers(file, c.name, {}, c.numbers);
+    if (!c.text) f.set_attr("units", c.units);
+    f.set_attr("long_name", long_name_of_parameter(c.name) + " (fixed)");
+    aux.push_back(c.name);
+    fixed_names.push_back(c.name);
+  }
   const std::string coordinates = join(aux);
   auto attach_sweep = [&](const h5::Node& d) {
     for (unsigned a = 0; a < scales.size(); ++a) d.attach_scale(scales[a], a);
@@ -425,7 +498,7 @@ void write_cube_contents(const h5::Node& file, const Cube& cube) {
     output_names.push_back(v.name);
     std::vector<std::size_t> dims = shape;
     if (v.trailing != TrailingDim::None) dims.push_back(cube.trailing_length(v.trailing));
-    h5::Node d = file.write_doubles(v.name, dims, v.data);
+    h5::Node d = write_numbers(file, v.name, dims, v.data);
     d.set_attr("units", v.units);
     d.set_attr("long_name", v.long_name);
     if (v.trailing != TrailingDim::None) d.set_attr("guideway_trailing", std::string(trailing_name(v.trailing)));
@@ -484,6 +557,7 @@ void write_cube_contents(const h5::Node& file, const Cube& cube) {
   for (const auto& [k, v] : cube.attrs) file.set_attr(k, v);
   file.set_attr("guideway_dims", join(dim_names));
   file.set_attr("guideway_outputs", join(output_names));
+  if (!fixed_names.empty()) file.set_attr("guideway_fixed", join(fixed_names));
 }
 
 void write_cube_file(const Cube& cube, const std::filesystem::path& path) {
@@ -584,9 +658,19 @@ Cube read_cube(const std::filesystem::path& path) {
                   " is not supported (this engine reads format 1)");
   Cube cube;
   for (const char* key : {"engine_version", "git_commit", "job_sha256", "job_yaml", "job_name",
-                          "created", "study", "solver", "shard"})
+                          "created", "study", "solver", "shard", "Conventions", "title", "history"})
     if (file.has_attr(key)) cube.attrs[key] = file.attr_string(key);
 
+  // float64, or int64 with _FillValue -1 meaning NaN.
+  auto read_numbers = [](const h5::Node& d) {
+    std::vector<double> v = d.read_doubles();
+    if (d.element_kind() == h5::ElementKind::Int64 && d.has_attr("_FillValue")) {
+      const auto fill = static_cast<double>(d.attr_int("_FillValue"));
+      for (double& x : v)
+        if (x == fill) x = kNaN;
+    }
+    return v;
+  };
   auto read_coord = [&](const std::string& name) {
     h5::Node d = file.open_dataset(name);
     CubeCoordinate c;
@@ -595,7 +679,7 @@ Cube read_cube(const std::filesystem::path& path) {
     if (c.text)
       c.texts = d.read_strings();
     else
-      c.numbers = d.read_doubles();
+      c.numbers = read_numbers(d);
     if (d.has_attr("units") && !c.text) c.units = d.attr_string("units");
     return c;
   };
@@ -611,6 +695,8 @@ Cube read_cube(const std::filesystem::path& path) {
       d.coords.push_back(read_coord(name));
     cube.dims.push_back(std::move(d));
   }
+  if (file.has_attr("guideway_fixed"))
+    for (const auto& name : split(file.attr_string("guideway_fixed"))) cube.fixed.push_back(read_coord(name));
   if (file.has_child("harmonic")) cube.harmonic = file.open_dataset("harmonic").shape().front();
   if (file.has_child("span")) cube.span = file.open_dataset("span").shape().front();
   auto read_var = [&](const h5::Node& where, const std::string& name) {
@@ -620,7 +706,7 @@ Cube read_cube(const std::filesystem::path& path) {
     if (d.has_attr("units")) v.units = d.attr_string("units");
     if (d.has_attr("long_name")) v.long_name = d.attr_string("long_name");
     if (d.has_attr("guideway_trailing")) v.trailing = trailing_from_name(d.attr_string("guideway_trailing"));
-    v.data = d.read_doubles();
+    v.data = read_numbers(d);
     return v;
   };
   for (const auto& name : split(file.attr_string("guideway_outputs")))
@@ -704,9 +790,13 @@ Cube merge_cubes(const std::vector<Cube>& parts, const std::vector<std::string>&
 
   Cube merged;
   merged.dims = first.dims;
+  merged.fixed = first.fixed;
   merged.attrs = first.attrs;
   merged.attrs.erase("shard");
   merged.attrs["created"] = iso8601_utc_now();
+  merged.attrs["history"] = (merged.attrs.count("history") ? merged.attrs["history"] + "\n" : std::string()) +
+                            merged.attrs["created"] + " guideway " + engine_version() + " merge of " +
+                            std::to_string(parts.size()) + " parts";
   merged.case_id = first.case_id;
   const std::size_t cells = first.cells();
   std::set<std::string> history_names;
