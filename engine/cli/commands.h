@@ -19,5 +19,6 @@ CLI::App* add_status_command(CLI::App& app, Action& action);
 CLI::App* add_merge_command(CLI::App& app, Action& action);
 CLI::App* add_table_command(CLI::App& app, Action& action);
 CLI::App* add_slurm_command(CLI::App& app, Action& action);
+CLI::App* add_export_command(CLI::App& app, Action& action);
 
 }  // namespace guideway::cli

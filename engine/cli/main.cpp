@@ -32,12 +32,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("guideway ") + engine_version() + " (git " +
                                         git_commit() + ")");
 
-  std::vector<cli::Action> actions(8);
+  std::vector<cli::Action> actions(9);
   std::vector<CLI::App*> subs;
   const Registration registrations[] = {
       {cli::add_case_command},   {cli::add_run_command},    {cli::add_plan_command},
       {cli::add_validate_command}, {cli::add_status_command}, {cli::add_merge_command},
-      {cli::add_table_command},  {cli::add_slurm_command}};
+      {cli::add_table_command},  {cli::add_slurm_command},    {cli::add_export_command}};
   std::size_t i = 0;
   for (const auto& r : registrations) subs.push_back(r.add(app, actions[i++]));
 

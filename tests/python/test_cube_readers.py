@@ -226,3 +226,45 @@ def test_ncdump_shows_the_conventions(sweep_cube):
     out = subprocess.run([ncdump, "-h", str(path)], capture_output=True, text=True, timeout=60).stdout
     assert ':Conventions = "CF-1.8"' in out
     assert "int64 k(k) ;" in out and "double La ;" in out
+
+
+def test_export_writes_one_tidy_row_per_case(tmp_path):
+    """Issue 11 item 5/9: `guideway export` csv|json|netcdf, one row per case with every
+    coordinate and fixed parameter; numbers read back to the cube's doubles exactly."""
+    import csv
+    import json
+    _, path = run_job(tmp_path, SWEEP_JOB, "readers")
+    out = tmp_path / "readers.csv"
+    p = subprocess.run([guideway_binary(), "export", str(path), "-o", str(out)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    rows = list(csv.DictReader(out.open()))
+    with h5py.File(path, "r") as f:
+        ym = f["Ym"][...]
+        assert len(rows) == ym.size == 24
+        for column in ("k", "Vc", "xi_m", "M", "La", "Lp", "case_id", "status", "Ym", "Mtm"):
+            assert column in rows[0], column
+        # C order: k slowest, then Vc, then the zip (xi_m, M together).
+        for i, row in enumerate(rows):
+            a, b, c = np.unravel_index(i, ym.shape)
+            assert float(row["Ym"]) == ym[a, b, c]
+            assert float(row["Vc"]) == f["Vc"][b] and float(row["xi_m"]) == f["xi_m"][c]
+            assert row["status"] == "done" and float(row["La"]) == 0.0
+        af = f["af"][...]
+    long_rows = list(csv.DictReader((tmp_path / "readers.harmonic.csv").open()))
+    assert {"case_id", "harmonic", "af", "ar"} <= set(long_rows[0])
+    assert len(long_rows) == int(np.sum(~np.isnan(af)))  # padding (NaN) rows left out
+    # Re-exporting onto an existing file needs --force (output safety).
+    p = subprocess.run([guideway_binary(), "export", str(path), "-o", str(out)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "--force" in p.stderr
+    p = subprocess.run([guideway_binary(), "export", str(path), "--format", "json"],
+                       capture_output=True, text=True, timeout=60)
+    doc = json.loads(p.stdout)
+    assert len(doc["cases"]) == 24 and doc["units"]["Vc"] == "1"
+    assert doc["cases"][0]["Ym"] == float(ym[0, 0, 0]) and isinstance(doc["cases"][0]["af"], list)
+    nc = tmp_path / "readers.nc"
+    assert subprocess.run([guideway_binary(), "export", str(path), "--format", "netcdf", "-o", str(nc)],
+                          capture_output=True, timeout=60).returncode == 0
+    with xr.open_dataset(nc, engine="h5netcdf") as ds:
+        np.testing.assert_array_equal(ds["Ym"].values, ym)
