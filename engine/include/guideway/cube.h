@@ -16,8 +16,9 @@
 //   root attributes   Conventions="CF-1.8", title, history, guideway_format=1, engine_version, git_commit, job_sha256, job_yaml, created
 //                     (ISO 8601 UTC), study, solver, job_name; shard parts add shard ("I/N").
 //
-// A cube is written to OUT.h5.tmp-<pid> and rename(2)d into place, so a reader never sees a half
-// written file. The in-memory Cube is the single source both `run` and `merge` write from, which
+// A cube is written to OUT.h5.tmp-<pid> (created exclusively), sealed (hdf5.h "Whole-file
+// seal") and rename(2)d into place, so a reader never sees a half written file and never parses
+// a damaged one. The in-memory Cube is the single source both `run` and `merge` write from, which
 // is what makes a merged cube identical, dataset by dataset, to a single-machine run.
 #pragma once
 
