@@ -5,6 +5,7 @@
 
 #include <bit>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "guideway/cube.h"
@@ -251,4 +252,111 @@ TEST(Merge, RefusesPartsOfDifferentJobsNamingThem) {
     EXPECT_NE(m.find("one.part-1-of-2.h5"), std::string::npos) << m;
     EXPECT_NE(m.find("two.part-2-of-2.h5"), std::string::npos) << m;
   }
+}
+
+namespace {
+// A written cube of the 4 x 3 test job, its path.
+std::filesystem::path written_cube(const ScratchDir& dir, Job& job) {
+  job = guideway::testing::make_test_job(4);
+  const Plan plan = make_plan(job);
+  fill_journal(job, plan, dir / "j");
+  write_cube(assemble_cube(job, plan, *Journal::open_read(dir / "j"), guideway::testing::test_catalogue()),
+             dir / "out.h5");
+  return dir / "out.h5";
+}
+
+void xor_byte(const std::filesystem::path& p, std::uintmax_t offset) {
+  std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(offset));
+  char c = 0;
+  f.read(&c, 1);
+  c = static_cast<char>(c ^ 0x01);
+  f.seekp(static_cast<std::streamoff>(offset));
+  f.write(&c, 1);
+}
+}  // namespace
+
+// Integrity (docs/cube-format.md): the seal names the job and matches; one bit changed anywhere
+// after the user block is refused with the file's name, before HDF5 parses it.
+TEST(Cube, SealDetectsOneChangedBitAnywhere) {
+  ScratchDir dir("cube");
+  Job job;
+  const auto out = written_cube(dir, job);
+  const h5::Seal seal = h5::read_seal(out, true);
+  EXPECT_TRUE(seal.present && seal.intact);
+  EXPECT_EQ(seal.job_name, job.name);
+  const auto size = std::filesystem::file_size(out);
+  for (std::uintmax_t at : {std::uintmax_t{600}, size / 2, size - 1}) {
+    std::filesystem::copy_file(out, dir / "d.h5", std::filesystem::copy_options::overwrite_existing);
+    xor_byte(dir / "d.h5", at);
+    try {
+      (void)read_cube(dir / "d.h5");
+      FAIL() << "damage at byte " << at << " not detected";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("damaged"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("d.h5"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The per-dataset digest catches what the seal cannot see: values changed and resealed.
+TEST(Cube, DatasetDigestDetectsChangedValues) {
+  ScratchDir dir("cube");
+  Job job;
+  const auto out = written_cube(dir, job);
+  {
+    h5::Handle f(H5Fopen(out.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    h5::Handle d(H5Dopen2(f.id(), "Ym", H5P_DEFAULT), H5Dclose);
+    std::vector<double> v(12, 0.125);
+    ASSERT_GE(H5Dwrite(d.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
+  }
+  h5::seal_file(out, job.name);  // a consistent seal over changed data
+  try {
+    (void)read_cube(out);
+    FAIL() << "changed values not detected";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("/Ym: damaged data"), std::string::npos) << e.what();
+  }
+}
+
+// Output safety: what is at the path decides, and the message names the path and --force.
+TEST(Cube, OutputTargetRule) {
+  ScratchDir dir("cube");
+  Job job;
+  const auto cube = written_cube(dir, job);
+  EXPECT_NO_THROW(check_output_target(dir / "absent.h5", job.name, false, "run"));
+  EXPECT_NO_THROW(check_output_target(cube, job.name, false, "run"));
+  std::ofstream(dir / "notes.txt") << "x";
+  try {
+    check_output_target(dir / "notes.txt", job.name, false, "run");
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("notes.txt exists and is not an HDF5 file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--force"), std::string::npos);
+  }
+  EXPECT_NO_THROW(check_output_target(dir / "notes.txt", job.name, true, "run"));
+  EXPECT_THROW(check_output_target(cube, "another-job", false, "merge"), UsageError);
+  EXPECT_THROW(check_output_target(dir / ".", job.name, true, "run"), UsageError);  // a directory, even forced
+}
+
+// A cube embeds the latest journal record of each case, in plan order: a journal rebuilt from
+// it holds every case the original did.
+TEST(Cube, EmbedsItsJournalRecords) {
+  ScratchDir dir("cube");
+  Job job;
+  const auto out = written_cube(dir, job);
+  const Cube back = read_cube(out);
+  std::vector<std::string> ids;
+  Journal::for_each_encoded(back.journal_records, out.string(),
+                            [&](std::string_view id, std::string_view) { ids.emplace_back(id); });
+  const Plan plan = make_plan(job);
+  EXPECT_EQ(ids, plan.ids);
+  Journal::create_from_records(dir / "rebuilt.journal", JournalHeader{job.sha256, "x", 12},
+                               back.journal_records);
+  auto rebuilt = Journal::open_read(dir / "rebuilt.journal");
+  auto original = Journal::open_read(dir / "j");
+  EXPECT_EQ(rebuilt->record_count(), original->index().size());
+  for (const auto& id : plan.ids)
+    EXPECT_EQ(rebuilt->read_at(rebuilt->find(id)->offset).outputs,
+              original->read_at(original->find(id)->offset).outputs);
 }
