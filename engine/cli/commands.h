@@ -38,5 +38,6 @@ CLI::App* add_merge_command(CLI::App& app, Action& action);
 CLI::App* add_table_command(CLI::App& app, Action& action);
 CLI::App* add_slurm_command(CLI::App& app, Action& action);
 CLI::App* add_schema_command(CLI::App& app, Action& action);  // hidden: the catalogue as JSON
+CLI::App* add_export_command(CLI::App& app, Action& action);
 
 }  // namespace guideway::cli
