@@ -174,3 +174,26 @@ def test_units_us_displays_parameters_as_written_and_is_recorded_in_the_cube(tmp
         units = f.attrs["display_units"]
         assert (units.decode() if isinstance(units, bytes) else units) == "us"
         assert list(f["pad_length"][()]) == [3.048, 9.144]  # SI, canonical (10 ft, 30 ft)
+
+
+def test_range_values_are_canonical_in_the_cube_and_resume_after_an_edit_is_bit_identical(tmp_path):
+    """Hardening issue 12, item 5, and usability issue 11, item 5: a range coordinate holds the
+    canonical numbers (0.075, not 0.07500000000000001), and a range end respelled 1.5 ->
+    1.5000000000000002 reuses every case (0 computed) with the same cube values, bit for bit."""
+    h5py = pytest.importorskip("h5py")
+    job = tmp_path / "r.yaml"
+    job.write_text(HEAD + "fixed: {k: 1}\nsweep:\n  - grid:\n      Vc: {from: 0.05, to: 0.15, step: 0.025}\n")
+    out = tmp_path / "r.h5"
+    r = subprocess.run([str(BINARY), "run", str(job), "-o", str(out), "-q"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        vc = list(f["Vc"][()])
+        ym = f["Ym"][()].tobytes()
+    assert vc == [0.05, 0.075, 0.1, 0.125, 0.15]
+    job.write_text(HEAD + "fixed: {k: 1}\nsweep:\n  - grid:\n      Vc: {from: 0.05, to: 0.15000000000000002, step: 0.025}\n")
+    r = subprocess.run([str(BINARY), "run", str(job), "-o", str(out), "-q"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "(0 computed now" in r.stderr, r.stderr
+    with h5py.File(out, "r") as f:
+        assert list(f["Vc"][()]) == vc
+        assert f["Ym"][()].tobytes() == ym

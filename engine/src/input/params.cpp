@@ -265,9 +265,39 @@ unsigned study_mask(std::string_view study) {
   return 0;
 }
 
-bool structured_key(std::string_view name) {
-  return name == "section" || name == "comfort" || name == "check_speeds";
+// Forward declarations of the structured readers (below), for the table that names them.
+std::string speeds_json(const std::string& key, const YAML::Node& node, BareNumbers bare);
+std::string named_or_table(const ParamInfo& info, const YAML::Node& node, BareNumbers bare);
+
+// Structured values: keys whose value is one object read by its own function into canonical
+// JSON text (params.h canonical_text). A new kind (a train, an irregularity spectrum) is one row
+// here, one catalogue entry, and one branch of schemas/make_job_schema.py for its JSON Schema;
+// validate, plan, run and case then read it with file:line:column like any other key.
+struct StructuredKind {
+  const char* key;
+  const char* schema_kind;  // "Speeds", "Comfort", "Section": the schema branch
+  std::string (*read)(const ParamInfo&, const YAML::Node&, BareNumbers);
+};
+
+const std::vector<StructuredKind>& structured_kinds() {
+  static const std::vector<StructuredKind> kinds{
+      {"check_speeds", "Speeds",
+       [](const ParamInfo& info, const YAML::Node& node, BareNumbers bare) {
+         return speeds_json(info.name, node, bare);
+       }},
+      {"comfort", "Comfort", &named_or_table},
+      {"section", "Section", &named_or_table},
+  };
+  return kinds;
 }
+
+const StructuredKind* structured_kind(std::string_view name) {
+  for (const auto& k : structured_kinds())
+    if (name == k.key) return &k;
+  return nullptr;
+}
+
+bool structured_key(std::string_view name) { return structured_kind(name) != nullptr; }
 
 // ---- structured values -------------------------------------------------------------------
 
@@ -584,10 +614,8 @@ double number_from_text(const std::string& key, const std::string& text, Quantit
 ParamValue value_from_yaml(const ParamInfo& info, const YAML::Node& node, BareNumbers bare) {
   const std::string& key = info.name;
   ParamValue value;
-  if (info.name == "check_speeds") {
-    value = speeds_json(key, node, bare);
-  } else if (is_structured(info)) {
-    value = named_or_table(info, node, bare);
+  if (const StructuredKind* kind = structured_kind(info.name)) {
+    value = kind->read(info, node, bare);
   } else if (!node.IsScalar()) {
     throw YamlValueError(key, "expected " + std::string(quantity_name(info.quantity)) +
                                   (info.quantity == Quantity::Text ? "" : " (a number or a string with a unit)") +
@@ -916,8 +944,8 @@ std::string catalogue_json() {
     out += first ? "\n  " : ",\n  ";
     first = false;
     const char* studies = p.studies == kResponse ? "response" : p.studies == kDesign ? "design" : "both";
-    const char* kind = p.name == "section" ? "Section" : p.name == "comfort" ? "Comfort"
-                       : p.name == "check_speeds" ? "Speeds" : quantity_id(p.quantity);
+    const StructuredKind* sk = structured_kind(p.name);
+    const char* kind = sk != nullptr ? sk->schema_kind : quantity_id(p.quantity);
     out += "{\"name\": " + json_str(p.name) + ", \"quantity\": " + json_str(kind) +
            ", \"studies\": " + json_str(studies) + ", \"description\": " + json_str(p.description) +
            ", \"doc\": " + json_str(p.doc_line());
