@@ -44,8 +44,9 @@ HOSTILE = {
     "2^80-cases": (HEAD + "sweep:\n  - grid:\n" + "".join(
         f"      {k}: {{linspace: [0.01, 1, 65536]}}\n" for k in ("Vc", "La", "Lp", "camber", "xi_v")),
         2, "about 2^80 cases"),
-    "10^12-cases": (HEAD + "sweep:\n  - grid:\n      Vc: {linspace: [0.01, 1, 1000000]}\n"
-                    "      La: {linspace: [0, 1, 1000000]}\n", 2, "the sweep gives 1000000000000 cases"),
+    "10^12-cases": (HEAD + "sweep:\n  - grid:\n      Vc: {linspace: [0.01, 1, 10000]}\n"
+                    "      La: {linspace: [0, 1, 10000]}\n      Lp: {linspace: [0, 1, 10000]}\n", 2,
+                    "the sweep gives 1000000000000 cases (10000 x 10000 x 10000)"),
     "long-list": (HEAD + "sweep:\n  - grid:\n      Vc: [" + ",".join(["1"] * 1000001) + "]\n", 2,
                   "a list of more than 1000000 entries"),
     "duplicate": (HEAD + "sweep:\n  - grid:\n      Vc: [0.5, 1, 0.5]\n", 2, "value Vc = 0.5 is given twice"),

@@ -68,11 +68,14 @@ Plan make_plan(const Job& job, Shard shard, const std::atomic<bool>* stop) {
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n, 256),
       [&](const tbb::blocked_range<std::size_t>& r) {
-        if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
-          context.cancel_group_execution();
-          return;
+        // The partitioner may hand one body a large range: look at the flag every 256 ids.
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          if ((i & 255u) == 0 && stop != nullptr && stop->load(std::memory_order_relaxed)) {
+            context.cancel_group_execution();
+            return;
+          }
+          plan.ids[i] = job.case_id(i);
         }
-        for (std::size_t i = r.begin(); i != r.end(); ++i) plan.ids[i] = job.case_id(i);
       },
       context);
   return plan;

@@ -22,6 +22,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
@@ -262,8 +263,23 @@ bool valid_name(const std::string& s) {
 
 // Positions of the first case of a dimension given twice (by canonical value), if any.
 std::optional<std::pair<std::size_t, std::size_t>> first_repeat(const SweepDim& dim) {
-  std::map<std::string, std::size_t> seen;
-  for (std::size_t i = 0; i < dim.size(); ++i) {
+  const std::size_t n = dim.size();
+  if (dim.members.size() == 1 &&
+      std::all_of(dim.values[0].begin(), dim.values[0].end(),
+                  [](const ParamValue& v) { return std::holds_alternative<double>(v); })) {
+    // One numeric key (the common case, up to a million values): sort, compare neighbours.
+    // Values are canonical, so equal canonical text is equal doubles.
+    std::vector<std::pair<double, std::size_t>> sorted(n);
+    for (std::size_t i = 0; i < n; ++i) sorted[i] = {std::get<double>(dim.values[0][i]), i};
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 1; i < n; ++i)
+      if (sorted[i].first == sorted[i - 1].first)
+        return std::make_pair(sorted[i - 1].second, sorted[i].second);
+    return std::nullopt;
+  }
+  std::unordered_map<std::string, std::size_t> seen;
+  seen.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
     std::string key;
     for (std::size_t m = 0; m < dim.members.size(); ++m) {
       key += canonical_text(dim.values[m][i]);

@@ -846,9 +846,13 @@ ParamValue parse_parameter_value(std::string_view key, const std::string& text, 
 double canonical_number(double x) {
   if (!std::isfinite(x)) return x;
   if (x == 0.0) return 0.0;  // -0 -> 0
+  // std::to_chars / from_chars: the same digits as "%.15g" and strtod (both correctly rounded),
+  // several times faster, which matters for a million-value range.
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.15g", x);
-  return std::strtod(buf, nullptr);
+  const auto end = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 15).ptr;
+  double y = x;
+  std::from_chars(buf, end, y);
+  return y;
 }
 
 std::string display_number(double x) {
