@@ -284,9 +284,39 @@ unsigned study_mask(std::string_view study) {
   return 0;
 }
 
-bool structured_key(std::string_view name) {
-  return name == "section" || name == "comfort" || name == "check_speeds";
+// Forward declarations of the structured readers (below), for the table that names them.
+std::string speeds_json(const std::string& key, const YAML::Node& node, BareNumbers bare);
+std::string named_or_table(const ParamInfo& info, const YAML::Node& node, BareNumbers bare);
+
+// Structured values: keys whose value is one object read by its own function into canonical
+// JSON text (params.h canonical_text). A new kind (a train, an irregularity spectrum) is one row
+// here, one catalogue entry, and one branch of schemas/make_job_schema.py for its JSON Schema;
+// validate, plan, run and case then read it with file:line:column like any other key.
+struct StructuredKind {
+  const char* key;
+  const char* schema_kind;  // "Speeds", "Comfort", "Section": the schema branch
+  std::string (*read)(const ParamInfo&, const YAML::Node&, BareNumbers);
+};
+
+const std::vector<StructuredKind>& structured_kinds() {
+  static const std::vector<StructuredKind> kinds{
+      {"check_speeds", "Speeds",
+       [](const ParamInfo& info, const YAML::Node& node, BareNumbers bare) {
+         return speeds_json(info.name, node, bare);
+       }},
+      {"comfort", "Comfort", &named_or_table},
+      {"section", "Section", &named_or_table},
+  };
+  return kinds;
 }
+
+const StructuredKind* structured_kind(std::string_view name) {
+  for (const auto& k : structured_kinds())
+    if (name == k.key) return &k;
+  return nullptr;
+}
+
+bool structured_key(std::string_view name) { return structured_kind(name) != nullptr; }
 
 // ---- structured values -------------------------------------------------------------------
 
@@ -603,10 +633,8 @@ double number_from_text(const std::string& key, const std::string& text, Quantit
 ParamValue value_from_yaml(const ParamInfo& info, const YAML::Node& node, BareNumbers bare) {
   const std::string& key = info.name;
   ParamValue value;
-  if (info.name == "check_speeds") {
-    value = speeds_json(key, node, bare);
-  } else if (is_structured(info)) {
-    value = named_or_table(info, node, bare);
+  if (const StructuredKind* kind = structured_kind(info.name)) {
+    value = kind->read(info, node, bare);
   } else if (!node.IsScalar()) {
     throw YamlValueError(key, "expected " + std::string(quantity_name(info.quantity)) +
                                   (info.quantity == Quantity::Text ? "" : " (a number or a string with a unit)") +
@@ -851,9 +879,13 @@ ParamValue parse_parameter_value(std::string_view key, const std::string& text, 
 double canonical_number(double x) {
   if (!std::isfinite(x)) return x;
   if (x == 0.0) return 0.0;  // -0 -> 0
+  // std::to_chars / from_chars: the same digits as "%.15g" and strtod (both correctly rounded),
+  // several times faster, which matters for a million-value range.
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.15g", x);
-  return std::strtod(buf, nullptr);
+  const auto end = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 15).ptr;
+  double y = x;
+  std::from_chars(buf, end, y);
+  return y;
 }
 
 std::string display_number(double x) {
@@ -950,8 +982,8 @@ std::string catalogue_json() {
     out += first ? "\n  " : ",\n  ";
     first = false;
     const char* studies = p.studies == kResponse ? "response" : p.studies == kDesign ? "design" : "both";
-    const char* kind = p.name == "section" ? "Section" : p.name == "comfort" ? "Comfort"
-                       : p.name == "check_speeds" ? "Speeds" : quantity_id(p.quantity);
+    const StructuredKind* sk = structured_kind(p.name);
+    const char* kind = sk != nullptr ? sk->schema_kind : quantity_id(p.quantity);
     out += "{\"name\": " + json_str(p.name) + ", \"quantity\": " + json_str(kind) +
            ", \"studies\": " + json_str(studies) + ", \"description\": " + json_str(p.description) +
            ", \"doc\": " + json_str(p.doc_line());
