@@ -81,6 +81,7 @@ PARAMS = [
     ("pier_density", "Density", R, "pier material density; default 150 lb/ft^3", 0, True, INF, True, None),
     ("pier_damping", "Dimensionless", R, "pier damping ratio; default 0.015 (EN 1991-2 Table 6.6)", 0, True, INF, True, None),
     ("pier_cap_weight", "Force", R, "weight carried at the pier top besides the span; default 0", 0, True, INF, True, None),
+    ("pier_feedback", "Integer", R, "1: the pier motions act back in the coupled integration (support motions as coordinates); 0 (default): piers driven one way", 0, True, 1, True, None),
     ("max_crossings", "Integer", B, "span crossings allowed to reach the periodic steady state; default 60", 2, True, 10000, True, None),
     ("steady_tol", "Dimensionless", B, "relative tolerance of the steady state; default 1e-4", 0, False, INF, True, None),
 ]

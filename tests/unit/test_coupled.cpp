@@ -320,7 +320,9 @@ TEST(Coupled, FieldAgreesWithPartialForALightVehicle) {
     expect_series_near(a.reaction_max, b.reaction_max, 0.005, "reaction_max");
     EXPECT_NEAR(a.M_sag_max, b.M_sag_max, 0.005 * b.M_sag_max) << k;
     EXPECT_DOUBLE_EQ(a.x_sag_max, b.x_sag_max) << k;
-    if (k > 1) EXPECT_NEAR(a.M_hog_max, b.M_hog_max, 0.005 * std::abs(b.M_hog_max));
+    if (k > 1) {
+      EXPECT_NEAR(a.M_hog_max, b.M_hog_max, 0.005 * std::abs(b.M_hog_max));
+    }
   }
 }
 

@@ -52,9 +52,13 @@ struct CoupledProblem : Passage {
   bool allow_unconverged = false;
   // Pier model (pier.h, docs/piers.md): when given, every support's reaction history over the
   // steady passage drives its pier; the pier motions and their first-order effect on the vehicle
-  // (the pier motion added to the profile it rides on) are reported. The piers do not act back
-  // on the guideway's dynamics.
+  // (the pier motion added to the profile it rides on) are reported; without pier_feedback the
+  // piers do not act back.
   std::optional<PierGroups> piers;
+  // With pier_feedback the pier motions act back: every pier under the vehicle is a coordinate
+  // of the coupled integration, driven by its reaction, and the vehicle rides on the support
+  // motions' quasi-static shapes (docs/piers.md). Needs piers with mu > 0.
+  bool pier_feedback = false;
   // The free vibration after the rear pad has left counts until the next vehicle's front pad
   // reaches the unit: `headway` spans of travel (front to front, > k + La + Lp); without it,
   // until it has decayed below 1 % of the passage maximum (modal_field.h).

@@ -278,8 +278,31 @@ void put_coupled_histories(CaseResult& r, const CoupledResult& s) {
   r.histories["force_rear"] = s.force_rear;
 }
 
+// Largest change of an rms harmonic (front or rear) between two runs, against the largest one.
+double rms_change(const CoupledResult& a, const CoupledResult& b) {
+  double change = 0, scale = 0;
+  for (std::size_t i = 0; i < b.rms_front.size(); ++i) {
+    change = std::max({change, std::abs(a.rms_front[i] - b.rms_front[i]),
+                       std::abs(a.rms_rear[i] - b.rms_rear[i])});
+    scale = std::max({scale, b.rms_front[i], b.rms_rear[i]});
+  }
+  return scale > 0 ? change / scale : 0.0;
+}
+
 CaseResult run_coupled(const PartialProblem& q, const ParamSet& p) {
-  const CoupledResult s = solve_coupled(coupled_problem(q, p));
+  CoupledProblem c = coupled_problem(q, p);
+  if (auto fb = find_number(p, "pier_feedback"); fb && *fb != 0) {
+    if (!c.piers) throw ParamError("pier_feedback", "pier_feedback needs the pier model: give pier_height");
+    c.pier_feedback = true;
+  }
+  CoupledResult s = solve_coupled(c);
+  if (c.pier_feedback) {  // with against without the piers: the vehicle's rms change
+    CoupledProblem rigid = c;
+    rigid.piers.reset();
+    rigid.pier_feedback = false;
+    rigid.histories = false;
+    s.pier_rms_change = rms_change(s, solve_coupled(rigid));
+  }
   CaseResult r;
   put_coupled(r, s);
   if (q.histories) put_coupled_histories(r, s);

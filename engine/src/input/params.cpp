@@ -136,6 +136,8 @@ std::vector<ParamInfo> build_catalogue() {
             "Table 6.6 reinforced concrete)", 0, true),
       entry("pier_cap_weight", Q::Force, R, "weight carried at the pier top besides the span "
             "(cap, bearings; default 0)", 0, true),
+      entry("pier_feedback", Q::Integer, R, "1: the pier motions act back in the coupled integration "
+            "(support motions as coordinates); 0 (default): piers driven one way", 0, true, 1),
       entry("max_crossings", Q::Integer, B,
             "span crossings allowed to reach the periodic steady state (default 60)", 2, true,
             10000),

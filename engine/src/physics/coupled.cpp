@@ -95,9 +95,71 @@ class CoupledSystem final : public SecondOrderSystem {
       geo.phi.assign(g, 0.0);
       geo.psi.assign(g, 0.0);
     }
+    if (p.piers && p.pier_feedback) set_up_piers(modes, *p.piers);
   }
 
-  int coordinates() const override { return nveh_ + slots_ * nm_; }
+  // Pier feedback (pier.h, docs/piers.md): one coordinate per pier under the units in the ring
+  // (global support g = u k + j, pier slot g mod (slots k + 1)), at rest when first loaded. The
+  // vehicle senses the support motions through their quasi-static shapes chi_j (natural cubic
+  // spline cardinal functions: a continuous unit with pinned ends under support settlements);
+  // the piers feel the reactions R_j = R_qs + sum_m r_jm (a_m - F_m / w_m^2) + sum_i S_ji U_i
+  // (mode acceleration, modal_field.h, plus the unit's resistance to settlements). The beam's
+  // inertia in the shapes chi_j is neglected (piers far stiffer than the span).
+  void set_up_piers(const BeamModes& modes, const PierGroups& pier) {
+    feedback_ = true;
+    pier_ = pier;
+    pr_ = slots_ * k_ + 1;
+    beam_.emplace(k_);
+    const ModalField field(modes, unit_stations(k_, 1));
+    rmode_ = field.reaction();
+    // Z(c, j): spline second derivative at support c for a unit settlement of support j.
+    Z_ = Eigen::MatrixXd::Zero(k_ + 1, k_ + 1);
+    if (k_ > 1) {
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k_ - 1, k_ - 1);
+      for (int q = 0; q < k_ - 1; ++q) {
+        A(q, q) = 4.0;
+        if (q > 0) A(q, q - 1) = 1.0;
+        if (q + 1 < k_ - 1) A(q, q + 1) = 1.0;
+      }
+      const Eigen::MatrixXd inv = A.inverse();
+      for (int j = 0; j <= k_; ++j)
+        for (int c = 1; c < k_; ++c)
+          for (int d = 1; d < k_; ++d) {
+            const double second =
+                (d - 1 == j ? 1.0 : 0.0) - 2.0 * (d == j ? 1.0 : 0.0) + (d + 1 == j ? 1.0 : 0.0);
+            Z_(c, j) += inv(c - 1, d - 1) * 6.0 * second;
+          }
+    }
+    // S(j, i) = (2 / pi^4) [jump of the third derivative of chi_i at support j]; on span q the
+    // third derivative is Z(q+1) - Z(q).
+    settle_ = Eigen::MatrixXd::Zero(k_ + 1, k_ + 1);
+    const double c = 2.0 / std::pow(kPi, 4);
+    for (int j = 0; j <= k_; ++j)
+      for (int i = 0; i <= k_; ++i) {
+        const double right = j < k_ ? Z_(j + 1, i) - Z_(j, i) : 0.0;
+        const double left = j > 0 ? Z_(j, i) - Z_(j - 1, i) : 0.0;
+        settle_(j, i) = c * (right - left);
+      }
+    pier_g_.assign(pr_, -1);
+    pier_active_.assign(pr_, 0);
+    pier_force_.assign(pr_, 0.0);
+    for (auto& geo : geo_) geo.chi.assign(static_cast<std::size_t>(2 * slots_ * (k_ + 1)), 0.0);
+  }
+
+  // chi_j at local position x on a unit (spans), j = 0..k.
+  double chi(int j, double x) const {
+    const int q = std::clamp(static_cast<int>(std::floor(x)), 0, k_ - 1);
+    const double t = x - q, s1 = 1.0 - t;
+    const double hat = (j == q ? s1 : 0.0) + (j == q + 1 ? t : 0.0);
+    return hat + ((s1 * s1 * s1 - s1) * Z_(q, j) + (t * t * t - t) * Z_(q + 1, j)) / 6.0;
+  }
+
+  int pier_ring() const { return feedback_ ? pr_ : 0; }
+  int pier_offset(int ps) const { return nveh_ + slots_ * nm_ + ps; }
+  bool pier_active(int ps) const { return pier_active_[ps] != 0; }
+  long pier_support(int ps) const { return pier_g_[ps]; }
+
+  int coordinates() const override { return nveh_ + slots_ * nm_ + (feedback_ ? pr_ : 0); }
   int first_order_states() const override { return nz_; }
   int vehicle_coordinates() const { return nveh_; }
   int slots() const { return slots_; }
@@ -143,7 +205,30 @@ class CoupledSystem final : public SecondOrderSystem {
         }
       }
     }
+    if (feedback_) prepare_piers(u_lo * k_, (u_hi + 1) * k_, y, keep_state);
     for (int c = 0; c < 3; ++c) fill_geometry(n0 + c, geo_[c]);
+  }
+
+  // Piers g_lo..g_hi are under the units of the step; new ones start at rest (as units do).
+  void prepare_piers(long g_lo, long g_hi, std::vector<double>& y, bool keep_state) {
+    const int n = coordinates();
+    std::fill(pier_active_.begin(), pier_active_.end(), 0);
+    for (long g = g_lo; g <= g_hi; ++g) {
+      const int ps = static_cast<int>(g % pr_);
+      pier_active_[ps] = 1;
+      if (pier_g_[ps] == g) continue;
+      pier_g_[ps] = g;
+      if (keep_state) continue;
+      y[pier_offset(ps)] = 0.0;
+      y[n + pier_offset(ps)] = 0.0;
+    }
+    if (!keep_state) return;
+    for (int ps = 0; ps < pr_; ++ps) {
+      if (pier_active_[ps]) continue;
+      pier_g_[ps] = -1;
+      y[pier_offset(ps)] = 0.0;
+      y[n + pier_offset(ps)] = 0.0;
+    }
   }
 
   // Moves every unit's state one unit back (unit u takes the slot of u - 1), so that the state at
@@ -157,6 +242,11 @@ class CoupledSystem final : public SecondOrderSystem {
         y[slot_offset(to) + m] = copy[slot_offset(s) + m];
         y[n + slot_offset(to) + m] = copy[n + slot_offset(s) + m];
       }
+    }
+    for (int ps = 0; ps < (feedback_ ? pr_ : 0); ++ps) {  // pier g + k takes the slot of g
+      const int to = ((ps - k_) % pr_ + pr_) % pr_;
+      y[pier_offset(to)] = copy[pier_offset(ps)];
+      y[n + pier_offset(to)] = copy[n + pier_offset(ps)];
     }
   }
 
@@ -181,6 +271,11 @@ class CoupledSystem final : public SecondOrderSystem {
         const double* phi = &g.phi[(pad * slots_ + s) * nm_];
         const double* am = q + slot_offset(s);
         for (int m = 0; m < nm_; ++m) y += am[m] * phi[m];
+        if (feedback_) {
+          const double* ch = &g.chi[(pad * slots_ + s) * (k_ + 1)];
+          const long g0 = slot_unit_[s] * k_;
+          for (int j = 0; j <= k_; ++j) y += ch[j] * q[pier_offset(static_cast<int>((g0 + j) % pr_))];
+        }
       }
       yg[pad] = y;
     }
@@ -224,6 +319,7 @@ class CoupledSystem final : public SecondOrderSystem {
                      0.5 * (pw[0] * psif[m] + pw[1] * psir[m]);
       }
     }
+    if (feedback_) pier_accelerations(g, q, v, pw, a);
     if (c == 0) {
       for (int pad = 0; pad < 2; ++pad) {
         obs_ground_[pad] = yg[pad];
@@ -235,14 +331,63 @@ class CoupledSystem final : public SecondOrderSystem {
  private:
   struct Geometry {
     std::vector<double> phi, psi;  // [pad][slot][mode]
+    std::vector<double> chi;       // [pad][slot][support]: chi_j at the pad mid-point
+    double x[2] = {0, 0};          // pad mid-point positions on the chain
     double camber[2] = {0, 0};
   };
+
+  // 2 mu_p (U'' + 2 zeta_p w_p U' + w_p^2 U) = -R/W for every pier under the ring (pier.h).
+  void pier_accelerations(const Geometry& g, const double* q, const double* v, const double* pw,
+                          double* a) {
+    std::fill(pier_force_.begin(), pier_force_.end(), 0.0);
+    std::vector<double>& R = reaction_;
+    for (int s = 0; s < slots_; ++s) {
+      if (!slot_active_[s]) continue;
+      const long u = slot_unit_[s];
+      std::fill(R.begin(), R.end(), 0.0);
+      for (int pad = 0; pad < 2; ++pad) {
+        // A point load on a joint belongs to the unit its point is on (as its deflection does),
+        // not to both.
+        if (Lp_ == 0 && static_cast<long>(std::floor(g.x[pad] / k_)) != u) continue;
+        beam_->add_pad_reactions(g.x[pad] - static_cast<double>(u * k_), Lp_, pw[pad], R.data());
+      }
+      const double* am = q + slot_offset(s);
+      const double* psif = &g.psi[(0 * slots_ + s) * nm_];
+      const double* psir = &g.psi[(1 * slots_ + s) * nm_];
+      for (int m = 0; m < nm_; ++m) {
+        const double F = -0.5 * (pw[0] * psif[m] + pw[1] * psir[m]);
+        const double corr = am[m] - F / (w_[m] * w_[m]);
+        for (int j = 0; j <= k_; ++j) R[j] += rmode_(j, m) * corr;
+      }
+      for (int j = 0; j <= k_; ++j) {
+        for (int i = 0; i <= k_; ++i)
+          R[j] += settle_(j, i) * q[pier_offset(static_cast<int>((u * k_ + i) % pr_))];
+        pier_force_[(u * k_ + j) % pr_] += R[j];
+      }
+    }
+    const double w = pier_.frequency_ratio(), z = pier_.zeta;
+    for (int ps = 0; ps < pr_; ++ps) {
+      const int off = pier_offset(ps);
+      a[off] = pier_active_[ps]
+                   ? -2.0 * z * w * v[off] - w * w * q[off] - pier_force_[ps] / (2.0 * pier_.mu)
+                   : 0.0;
+    }
+  }
 
   void fill_geometry(long n, Geometry& g) {
     for (int pad = 0; pad < 2; ++pad) {
       PointTrack& mid = mid_[pad];
       mid.seek(n);
       g.camber[pad] = camber_at(camber_, mid.position(n));
+      g.x[pad] = mid.position(n);
+      if (feedback_)
+        for (int s = 0; s < slots_; ++s) {
+          double* ch = &g.chi[(pad * slots_ + s) * (k_ + 1)];
+          const long u = slot_unit_[s];
+          const bool on = slot_active_[s] && mid.unit() == u;
+          for (int j = 0; j <= k_; ++j)
+            ch[j] = on ? chi(j, mid.position(n) - static_cast<double>(u * k_)) : 0.0;
+        }
       if (pads_) {
         lead_[pad].seek(n);
         trail_[pad].seek(n);
@@ -288,12 +433,23 @@ class CoupledSystem final : public SecondOrderSystem {
   double half_h_ = 1;
   long half0_ = 0;
   double obs_ground_[2] = {0, 0}, obs_force_[2] = {0.5, 0.5};
+  // Pier feedback (set_up_piers).
+  bool feedback_ = false;
+  int pr_ = 0;
+  PierGroups pier_;
+  std::optional<StaticBeam> beam_;
+  Eigen::MatrixXd rmode_, Z_, settle_;
+  std::vector<long> pier_g_;
+  std::vector<char> pier_active_;
+  std::vector<double> pier_force_, reaction_ = std::vector<double>(64, 0.0);
 };
 
 // Largest |eigenvalue| (per tau) of the uncoupled parts, to bound the RK4 step.
 double fastest_rate(const BeamModes& modes, const CoupledProblem& p) {
   double rate = 0;
   for (const auto& m : modes.modes()) rate = std::max(rate, m.frequency_ratio * (1.0 + p.xi_m));
+  if (p.piers && p.pier_feedback && p.piers->mu > 0)
+    rate = std::max(rate, p.piers->frequency_ratio() * (1.0 + p.piers->zeta));
   const double Om = *p.Omega;
   const auto& v = p.vehicle;
   // Body heave and pitch on the series springs (well below the guideway for typical Omega).
@@ -495,6 +651,11 @@ class CoupledRun {
     for (int c = 0; c < nveh_; ++c)
       scale_ = std::max({scale_, std::abs(y_[c]), std::abs(y_[n_ + c])});
     for (int c = 0; c < nz_; ++c) scale_ = std::max(scale_, std::abs(y_[2 * n_ + c]));
+    for (int ps = 0; ps < sys_.pier_ring(); ++ps)
+      if (sys_.pier_active(ps)) {
+        const int j = static_cast<int>(sys_.pier_support(ps) % k_);
+        pier_max_[j] = std::max(pier_max_[j], std::abs(y_[sys_.pier_offset(ps)]));
+      }
   }
 
   // Accelerations, pad deflections and forces at the start of step i (sample j of the crossing).
@@ -530,6 +691,7 @@ class CoupledRun {
       scale_ = 0;
       std::fill(ym_span_.begin(), ym_span_.end(), 0.0);
       std::fill(mm_span_.begin(), mm_span_.end(), 0.0);
+      std::fill(pier_max_.begin(), pier_max_.end(), 0.0);
     }
     const long ic = grid_.i0 + static_cast<long>(c) * grid_.N;
     for (long i = ic; i < ic + grid_.N; ++i) step(i, record);
@@ -552,6 +714,8 @@ class CoupledRun {
     for (int s = 0; s < sys_.slots(); ++s)
       if (sys_.slot_active(s))
         for (int m = 0; m < nm_; ++m) idx.push_back(sys_.slot_offset(s) + m);
+    for (int ps = 0; ps < sys_.pier_ring(); ++ps)
+      if (sys_.pier_active(ps)) idx.push_back(sys_.pier_offset(ps));
     const std::size_t nq = idx.size();
     for (std::size_t q = 0; q < nq; ++q) idx.push_back(n_ + idx[q]);
     for (int q = 0; q < nz_; ++q) idx.push_back(2 * n_ + q);
@@ -595,7 +759,7 @@ class CoupledRun {
     const double rho = change / prev_change;
     const double remaining =
         (rho > 0 && rho < 1) ? std::log(p_.steady_tol / change) / std::log(rho) : 1e300;
-    const int cost = 2 * (nveh_ + nm_ * sys_.slots()) + nz_ + 2;
+    const int cost = 2 * (nveh_ + nm_ * sys_.slots() + sys_.pier_ring()) + nz_ + 2;
     return remaining > cost && spent + cost < p_.max_crossings;
   }
 
@@ -798,6 +962,8 @@ class CoupledRun {
         r.pier_motion_max[j] = std::max(r.pier_motion_max[j], std::abs(U[j][n]));
       }
     }
+    if (p_.pier_feedback)  // the integrated piers (while the vehicle is on their units)
+      for (int j = 0; j < k_; ++j) r.pier_motion_max[j] = pier_max_[j];
     r.reaction_max[k_] = r.reaction_max[0];
     r.pier_motion_max[k_] = r.pier_motion_max[0];
     for (int j = 0; j <= k_; ++j) {
@@ -911,6 +1077,7 @@ class CoupledRun {
   std::vector<double> exit_a_, exit_v_;        // modal state when the rear pad has left
   std::optional<FreeVibration> free_;         // the free vibration after it
   double free_duration_ = 0;                  // tau of it that counts
+  std::vector<double> pier_max_ = std::vector<double>(64, 0.0);  // pier feedback: max |U| by support
 };
 
 }  // namespace
@@ -923,6 +1090,8 @@ void CoupledProblem::validate() const {
   check::ge("M", *M, 0.0);
   check::gt("steady_tol", steady_tol, 0.0);
   check::ge("max_crossings", max_crossings, 2);
+  if (pier_feedback && (!piers || !(piers->mu > 0)))
+    throw std::invalid_argument("pier_feedback needs the pier model with a pier mass (mu > 0)");
   vehicle.validate();
 }
 
