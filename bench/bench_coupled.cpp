@@ -53,12 +53,18 @@ BENCHMARK(BM_Coupled)
 
 // Cost of the whole-guideway options on the reference case (k = 3, 3 modes, Vc 1.0, 256 steps):
 // Arg 0 plain, 1 with the field (envelopes at 20 stations a span, reactions), 2 with the pier
-// model (reaction histories, pier motions, the vehicle's rms change), 3 with both.
+// model (reaction histories, pier motions, the vehicle's rms change), 3 with both, 4 with pier
+// feedback (the piers as coordinates of the integration; the default column on the Table 4.4
+// span, w_p = 34 omega*, which refines the step).
 void BM_CoupledOptions(benchmark::State& state) {
   auto p = problem(3, 3, 1.0);
   const int which = static_cast<int>(state.range(0));
   p.field = (which & 1) != 0;
   if (which & 2) p.piers = guideway::PierGroups{400.0, 0.05, 0.015};
+  if (which == 4) {
+    p.piers = guideway::PierGroups{180.0, 0.093, 0.015};  // Table 4.4 span, default column
+    p.pier_feedback = true;
+  }
   const guideway::BeamModes modes(p.k, p.modes);
   for (auto _ : state) {
     auto r = guideway::solve_coupled(modes, p);
@@ -66,7 +72,7 @@ void BM_CoupledOptions(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_CoupledOptions)->ArgName("options")->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CoupledOptions)->ArgName("options")->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 // Cost of solver auto's estimate (partial_error.h) against the partial solve it follows.
 void BM_PartialErrorEstimate(benchmark::State& state) {
