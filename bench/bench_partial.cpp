@@ -52,3 +52,14 @@ void BM_BeamModes(benchmark::State& state) {
 BENCHMARK(BM_BeamModes)->Arg(1)->Arg(3)->Arg(9)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+namespace {
+// Issue 10: the reference case with the field along the unit (envelopes at 20 stations a span,
+// support reactions) and the free vibration after the vehicle; target <= 1.5 x BM_PartialCase/3/3.
+void BM_PartialCaseWithField(benchmark::State& state) {
+  guideway::PartialProblem p = reference_case(3, 3);
+  p.field = true;
+  for (auto _ : state) benchmark::DoNotOptimize(guideway::solve_partial(p));
+}
+BENCHMARK(BM_PartialCaseWithField)->Unit(benchmark::kMicrosecond);
+}  // namespace

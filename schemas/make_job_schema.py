@@ -76,11 +76,17 @@ PARAMS = [
     ("force_threshold", "Dimensionless", B, "force variation above which the partially coupled model is flagged; default 0.15", 0, False, INF, True, None),
     ("max_crossings", "Integer", B, "span crossings allowed to reach the periodic steady state; default 60", 2, True, 10000, True, None),
     ("steady_tol", "Dimensionless", B, "relative tolerance of the steady state; default 1e-4", 0, False, INF, True, None),
+    ("stations", "Integer", R, "stations per span for the envelopes along the unit, supports included; default 20", 1, True, 1000, True, None),
+    ("headway", "Length", R, "distance between successive vehicles (front to front): the free vibration counts until the next arrives; default: until it has decayed", 0, False, INF, True, None),
 ]
 
 RESPONSE_OUTPUTS = ["Ym", "Mtm", "Ym_span", "af", "bf", "ar", "br", "rms_front", "rms_rear",
                     "freq_ratio", "peak_accel_front", "peak_accel_rear", "force_variation",
-                    "peak_accel_front_g", "peak_accel_rear_g", "Yof_max", "Yor_max"]
+                    "peak_accel_front_g", "peak_accel_rear_g", "Yof_max", "Yor_max",
+                    "Ym_passage", "Mtm_passage", "x_station", "deflection_envelope_max",
+                    "deflection_envelope_min", "moment_envelope_max", "moment_envelope_min",
+                    "M_sag_max", "x_sag_max", "M_hog_max", "x_hog_max", "reaction_max",
+                    "reaction_factor", "deflection_max", "deflection_midspan"]
 DESIGN_OUTPUTS = ["EI", "I", "area", "height", "f1", "Vc", "ym", "deflection_ratio", "stress",
                   "concrete_per_length", "limiting_frequency", "limiting_harmonic",
                   "comfort_ratio", "iterations", "converged"]

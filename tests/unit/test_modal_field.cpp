@@ -109,5 +109,130 @@ TEST(FreeVibration, HeadwayEndsTheFreeVibration) {
   EXPECT_THROW(solve_partial(p), std::invalid_argument);
 }
 
+// Clapeyron's three-moment equation, two equal spans, load P at mid-span of the first: hogging
+// 3 P l / 32 over the middle support; reactions 13/32, 22/32, -3/32 (any structures text).
+TEST(StaticBeam, TwoSpansLoadAtMidspan) {
+  const StaticBeam beam(2);
+  std::vector<double> M, R;
+  beam.support_moments(0.5, M);
+  EXPECT_NEAR(M[1], -3.0 / 32.0, 1e-14);
+  beam.reactions(0.5, R);
+  EXPECT_NEAR(R[0], 13.0 / 32.0, 1e-14);
+  EXPECT_NEAR(R[1], 22.0 / 32.0, 1e-14);
+  EXPECT_NEAR(R[2], -3.0 / 32.0, 1e-14);
+  EXPECT_NEAR(beam.moment(1.0, 0.5), -3.0 / 32.0, 1e-14);
+  EXPECT_NEAR(beam.moment(0.5, 0.5), 13.0 / 64.0, 1e-14);  // 13/32 * l/2
+}
+
+// physics.md section 8: influence-line maxima (one load P, unit spans, moments in P l): two spans
+// sagging 0.2074 at X ~ 0.43, hogging 0.0962; three spans 0.2049 at X ~ 0.43, hogging 0.1026.
+// Reactions sum to P wherever the load is.
+TEST(StaticBeam, InfluenceLineMaxima) {
+  struct Case { int k; double sag, x_sag, hog; };
+  for (const Case c : {Case{2, 0.2074, 0.43, 0.0962}, Case{3, 0.2049, 0.43, 0.1026}}) {
+    const StaticBeam beam(c.k);
+    double sag = 0, x_sag = 0, hog = 0;
+    std::vector<double> R;
+    for (int i = 0; i <= 200 * c.k; ++i) {
+      const double X = i / 200.0;
+      beam.reactions(X, R);
+      double sum = 0;
+      for (double r : R) sum += r;
+      EXPECT_NEAR(sum, 1.0, 1e-13) << X;
+      for (int j = 0; j <= 100 * c.k; ++j) {
+        const double Xs = j / 100.0, m = beam.moment(Xs, X);
+        if (m > sag) sag = m, x_sag = Xs;
+        if (std::abs(Xs - std::round(Xs)) < 1e-12) hog = std::max(hog, -m);
+      }
+    }
+    EXPECT_NEAR(sag, c.sag, 5e-4) << c.k;
+    EXPECT_NEAR(x_sag, c.x_sag, 0.02) << c.k;
+    EXPECT_NEAR(hog, c.hog, 5e-4) << c.k;
+  }
+}
+
+// The pad-averaged reactions (closed-form integral of the cubic influence line) equal a fine
+// midpoint average of point-load reactions; the part of a pad off the unit carries nothing.
+TEST(StaticBeam, PadAverageReactions) {
+  const StaticBeam beam(3);
+  for (double Xc : {0.1, 0.9, 1.05, 2.5, 2.95}) {
+    const double Lp = 0.3;
+    std::vector<double> exact(4, 0.0), fine(4, 0.0), R;
+    beam.add_pad_reactions(Xc, Lp, 1.0, exact.data());
+    const int n = 24000;  // cell edges on the unit's ends and supports: midpoint rule O(1e-10)
+    for (int i = 0; i < n; ++i) {
+      const double X = Xc - Lp / 2 + Lp * (i + 0.5) / n;
+      if (X < 0 || X > 3) continue;
+      beam.reactions(X, R);
+      for (int j = 0; j < 4; ++j) fine[j] += R[j] / n;
+    }
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(exact[j], fine[j], 1e-8) << Xc << " " << j;
+  }
+}
+
+// The modal series of the reactions (third derivatives at the supports) converges to the exact
+// static reactions for a static load, slowly (terms ~ 1/lambda): this checks the modal reaction
+// coefficients and their sign against the three-moment solution independently, and shows why the
+// solvers use the mode-acceleration form (exact quasi-static part + modal remainder).
+TEST(ModalField, ModalReactionsConvergeToStatic) {
+  const int k = 2;
+  const StaticBeam beam(k);
+  auto worst_error = [&](int nmodes) {
+    const BeamModes modes(k, nmodes);
+    const ModalField field(modes, unit_stations(k, 20));
+    double worst = 0;
+    for (double X : {0.5, 0.8, 1.3}) {
+      Eigen::VectorXd a(modes.size());  // load W at X: F_m = -phi_m(X) / 2, a_m = F_m / w_m^2
+      for (int m = 0; m < modes.size(); ++m)
+        a(m) = -0.5 * modes.shape(m, X) / std::pow(modes.mode(m).frequency_ratio, 2);
+      const Eigen::VectorXd R = field.reaction() * a;  // in W
+      std::vector<double> exact;
+      beam.reactions(X, exact);
+      double sum = 0;
+      for (int j = 0; j <= k; ++j) {
+        worst = std::max(worst, std::abs(R(j) - exact[j]));
+        sum += R(j);
+      }
+      if (nmodes >= 64) EXPECT_NEAR(sum, 1.0, 0.05) << nmodes;  // it carries the whole load
+    }
+    return worst;
+  };
+  const double e16 = worst_error(16), e64 = worst_error(64);
+  EXPECT_LT(e64, 0.04);
+  EXPECT_LT(e64, 0.5 * e16);  // converging, at about 1 / modes
+}
+
+// Quasi-static passage (Vc -> 0, many modes), one point load W: the field's maxima are the
+// influence-line maxima of physics.md section 8 (moments in 2 W l / pi^2 = P l pi^2 / 2), the
+// static maxima of the reactions are the influence lines' and the dynamic factors are 1. The modal moment under a concentrated load converges
+// like 1 / modes (4.5 % low with 10 modes a span, 1.2 % with 40), so 40 modes a span and 1.5 %;
+// the hogging moment over a support converges faster (2 %).
+TEST(ModalField, QuasiStaticPassageGivesInfluenceLines) {
+  struct Case { int k; double sag, hog; };
+  for (const Case c : {Case{2, 0.2074, 0.0962}, Case{3, 0.2049, 0.1026}}) {
+    PartialProblem p = point_force(c.k, 40 * c.k, 0.002, 0.02);
+    p.field = true;
+    const PartialResult r = solve_partial(p);
+    ASSERT_TRUE(r.has_field);
+    const double unit = 2.0 / (kPi * kPi);  // 2 W l / pi^2 in W l
+    EXPECT_NEAR(r.field.M_sag_max * unit, c.sag, 0.015 * c.sag) << c.k;
+    const double x = r.field.x_sag_max - std::floor(r.field.x_sag_max);
+    EXPECT_NEAR(std::min(x, 1.0 - x), 0.43, 0.03) << c.k;  // 0.43 of an end span from its end
+    EXPECT_NEAR(r.field.M_hog_max * unit, c.hog, 0.02 * c.hog) << c.k;
+    // The influence line of a reaction peaks at 1 over its support, or a little above it just
+    // beside an unsymmetric interior support (three spans: 1.0057); scanned independently.
+    const StaticBeam beam(c.k);
+    std::vector<double> il_max(c.k + 1, 0.0), R;
+    for (int i = 0; i <= 20000 * c.k; ++i) {
+      beam.reactions(i / 20000.0, R);
+      for (int j = 0; j <= c.k; ++j) il_max[j] = std::max(il_max[j], R[j]);
+    }
+    for (int j = 0; j <= c.k; ++j) {
+      EXPECT_NEAR(r.field.reaction_static_max[j], il_max[j], 1e-4) << j;
+      EXPECT_NEAR(r.field.reaction_factor[j], 1.0, 0.01) << j;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace guideway

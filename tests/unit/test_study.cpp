@@ -33,6 +33,8 @@ TEST(RunCase, DimensionalInputsMapToTheReportsGroups) {
   ASSERT_EQ(a.status, CaseStatus::Done) << a.error;
   ASSERT_EQ(b.status, CaseStatus::Done) << b.error;
   for (const auto& [name, values] : b.outputs) {
+    // Outputs in metres exist only for a dimensional guideway (NaN in the nondimensional case).
+    if (name == "deflection_max" || name == "deflection_midspan") continue;
     ASSERT_EQ(a.outputs.at(name).size(), values.size()) << name;
     for (std::size_t i = 0; i < values.size(); ++i)
       EXPECT_NEAR(a.outputs.at(name)[i], values[i], 1e-9 * (1 + std::abs(values[i]))) << name;

@@ -50,7 +50,7 @@ struct CubeDim {
   bool operator==(const CubeDim&) const = default;
 };
 
-enum class TrailingDim { None, Harmonic, Span, Sample };
+enum class TrailingDim { None, Harmonic, Span, Sample, Station, Support };
 
 struct CubeVariable {
   std::string name;
@@ -65,6 +65,8 @@ struct Cube {
   std::size_t harmonic = 0;  // trailing lengths; 0 = no such dimension
   std::size_t span = 0;
   std::size_t sample = 0;
+  std::size_t station = 0;  // stations along the unit (x_station gives their positions)
+  std::size_t support = 0;  // supports 0..k
   std::vector<CubeVariable> outputs;
   std::vector<CubeVariable> histories;
   std::vector<std::uint8_t> status;  // per cell

@@ -150,6 +150,8 @@ class FieldEnvelope {
  private:
   const ModalField& field_;
   std::vector<double> dmax_, dmin_, mmax_, mmin_, rmax_, rmin_, rstatic_;
+  Eigen::MatrixXd y_, m_, dyn_, r_, q_;  // work buffers, reused across chunks
+  std::vector<long> imx_, imn_;
 };
 
 }  // namespace guideway

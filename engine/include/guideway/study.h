@@ -33,7 +33,7 @@ struct CaseResult {
   std::map<std::string, std::vector<double>> histories;
 };
 
-enum class Trailing { None, Harmonic, Span };
+enum class Trailing { None, Harmonic, Span, Station, Support };
 
 struct OutputInfo {
   std::string name;

@@ -44,6 +44,20 @@ const std::vector<OutputInfo> kResponseOutputs = {
     {"Yor_max", "1", "largest downward rear pad deflection, in y*", Trailing::None},
     {"crossings", "1", "unit crossings simulated to reach the steady state (coupled solver)",
      Trailing::None, true},
+    // The whole guideway (issue 10; partially coupled solver for now, NaN from the coupled one).
+    {"x_station", "1", "station position along the unit, in spans (0..k)", Trailing::Station},
+    {"deflection_envelope_max", "1", "largest deflection at each station (upward +), passage and free vibration, in y*", Trailing::Station},
+    {"deflection_envelope_min", "1", "smallest deflection at each station (upward +), passage and free vibration, in y*", Trailing::Station},
+    {"moment_envelope_max", "1", "largest bending moment at each station (sagging +), in 2 W l_s / pi^2", Trailing::Station},
+    {"moment_envelope_min", "1", "smallest bending moment at each station (sagging +), in 2 W l_s / pi^2", Trailing::Station},
+    {"M_sag_max", "1", "largest sagging moment over the unit, in 2 W l_s / pi^2", Trailing::None},
+    {"x_sag_max", "1", "station of M_sag_max, in spans", Trailing::None},
+    {"M_hog_max", "1", "largest hogging moment over the interior supports (NaN for k = 1), in 2 W l_s / pi^2", Trailing::None},
+    {"x_hog_max", "1", "support of M_hog_max, in spans", Trailing::None},
+    {"reaction_max", "1", "largest upward reaction at each support, in W", Trailing::Support},
+    {"reaction_factor", "1", "reaction_max over the quasi-static maximum of the same loads", Trailing::Support},
+    {"deflection_max", "m", "largest deflection magnitude over the unit (NaN without a dimensional span)", Trailing::None},
+    {"deflection_midspan", "m", "largest mid-span deflection magnitude of each span (NaN without a dimensional span)", Trailing::Span},
 };
 
 
@@ -124,6 +138,12 @@ PartialProblem response_problem(const ParamSet& p) {
     need_span("weight");
     q.M = *w / (kStandardGravity * span.rho_a * *length);
   }
+  q.field = true;
+  if (auto st = find_number(p, "stations")) q.stations = static_cast<int>(*st);
+  if (auto hw = find_number(p, "headway")) {
+    if (!length) throw ParamError("headway", "headway (a distance) needs span_length");
+    q.headway = *hw / *length;
+  }
   return q;
 }
 
@@ -149,6 +169,38 @@ void put_common(CaseResult& r, const Result& s) {
   r.outputs["br"] = s.br;
   put(r, "Yof_max", s.Yof_max);
   put(r, "Yor_max", s.Yor_max);
+}
+
+// y* = 2 W l_s^3 / (pi^4 EI) in m, when the case gives a dimensional guideway and a weight.
+std::optional<double> deflection_unit(const ParamSet& p) {
+  const SpanProperties span = span_properties(p);
+  const std::optional<double> length = find_number(p, "span_length"), weight = find_number(p, "weight");
+  if (!span.known || !length || !weight) return std::nullopt;
+  return 2.0 * *weight * std::pow(*length, 3) / (std::pow(kPi, 4) * span.EI);
+}
+
+void put_field(CaseResult& r, const PartialResult& s, std::optional<double> y_star) {
+  if (!s.has_field) return;
+  const FieldResult& f = s.field;
+  r.outputs["x_station"] = f.x_station;
+  r.outputs["deflection_envelope_max"] = f.deflection_max;
+  r.outputs["deflection_envelope_min"] = f.deflection_min;
+  r.outputs["moment_envelope_max"] = f.moment_max;
+  r.outputs["moment_envelope_min"] = f.moment_min;
+  put(r, "M_sag_max", f.M_sag_max);
+  put(r, "x_sag_max", f.x_sag_max);
+  put(r, "M_hog_max", f.M_hog_max);
+  put(r, "x_hog_max", f.x_hog_max);
+  r.outputs["reaction_max"] = f.reaction_max;
+  r.outputs["reaction_factor"] = f.reaction_factor;
+  double dmax = 0;
+  for (std::size_t i = 0; i < f.deflection_max.size(); ++i)
+    dmax = std::max({dmax, std::abs(f.deflection_max[i]), std::abs(f.deflection_min[i])});
+  put(r, "deflection_max", y_star ? dmax * *y_star : kNaN);
+  std::vector<double> mid(s.Ym_span.size(), kNaN);
+  if (y_star)
+    for (std::size_t i = 0; i < mid.size(); ++i) mid[i] = s.Ym_span[i] * *y_star;
+  r.outputs["deflection_midspan"] = mid;
 }
 
 void put_partial(CaseResult& r, const PartialResult& s) {
@@ -253,6 +305,7 @@ CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
     return run_coupled(q, p);
   CaseResult r;
   put_partial(r, s);
+  put_field(r, s, deflection_unit(p));
   if (spec.histories) put_partial_histories(r, s, q.k);
   r.solver_used = "partial";
   return r;

@@ -124,6 +124,14 @@ std::vector<ParamInfo> build_catalogue() {
             10000),
       entry("steady_tol", Q::Dimensionless, B, "relative tolerance of the steady state (default 1e-4)",
             0, false),
+      // The whole guideway (issue 10).
+      entry("stations", Q::Integer, R,
+            "stations per span for the envelopes along the unit, supports included (default 20)", 1,
+            true, 1000),
+      entry("headway", Q::Length, R,
+            "distance between successive vehicles (front to front): the free vibration after a "
+            "vehicle counts until the next arrives (default: until it has decayed)",
+            0, false),
   };
 }
 
@@ -677,6 +685,7 @@ ParamSet complete_parameters(std::string_view study, std::string_view solver, co
   put_default(out, "force_threshold", 0.15);
   put_default(out, "max_crossings", 60.0);
   put_default(out, "steady_tol", 1e-4);
+  if (study != "design") put_default(out, "stations", 20.0);
   const bool design = study == "design";
   const bool derive_span = design || out.count("height") > 0;
   if (derive_span) {

@@ -240,16 +240,17 @@ void midspan_maxima(const BeamModes& modes, const PartialProblem& p, const Modal
   r.Ym_span_passage = r.Ym_span;
   r.Mtm_span_passage = r.Mtm_span;
   {
+    // The free vibration's own extremes (one sampling), then merged with the passage's.
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<double> fmax(2 * k, -inf), fmin(2 * k, inf);
     free_vibration_extremes(fv, C, duration, hist.grid.dtau, fmax, fmin);
-    for (int i = 0; i < k; ++i) {
-      if (duration <= 0) break;
-      r.Ym_free = std::max({r.Ym_free, fmax[i], -fmin[i]});
-      r.Mtm_free = std::max({r.Mtm_free, fmax[k + i], -fmin[k + i]});
+    for (int i = 0; i < 2 * k && duration > 0; ++i) {
+      if (i < k) r.Ym_free = std::max({r.Ym_free, fmax[i], -fmin[i]});
+      else r.Mtm_free = std::max({r.Mtm_free, fmax[i], -fmin[i]});
+      vmax[i] = std::max(vmax[i], fmax[i]);
+      vmin[i] = std::min(vmin[i], fmin[i]);
     }
   }
-  free_vibration_extremes(fv, C, duration, hist.grid.dtau, vmax, vmin);
   if (p.histories) {  // on the passage step
     const long n = static_cast<long>(std::floor(duration / hist.grid.dtau)) + 1;
     r.free_tau.resize(n);

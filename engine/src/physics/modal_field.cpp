@@ -254,13 +254,47 @@ void signed_peaks(const double* v, long n, long stride, double& vmax, double& vm
   vmin = std::min(vmin, refine(imin));
 }
 
+namespace {
+// Row-wise signed extremes of Y (rows x cols, column-major: each column one time sample), each
+// refined by a parabola through its neighbours in time; merged into vmax / vmin. Columns are
+// contiguous, so the scan runs down memory (the strided signed_peaks was a fifth of a solve).
+void column_peaks(const Eigen::MatrixXd& Y, long cols, double* vmax, double* vmin,
+                  std::vector<long>& imx, std::vector<long>& imn, bool refined = true) {
+  const long R = Y.rows();
+  if (cols <= 0 || R == 0) return;
+  imx.assign(R, 0);
+  imn.assign(R, 0);
+  const double* y0 = Y.data();
+  for (long c = 1; c < cols; ++c) {
+    const double* y = y0 + c * R;
+    for (long r = 0; r < R; ++r) {
+      if (y[r] > y0[imx[r] * R + r]) imx[r] = c;
+      if (y[r] < y0[imn[r] * R + r]) imn[r] = c;
+    }
+  }
+  auto refine = [&](long r, long c) {
+    const double y1 = y0[c * R + r];
+    if (!refined || c <= 0 || c >= cols - 1) return y1;
+    const double a = y0[(c - 1) * R + r], b = y0[(c + 1) * R + r];
+    const double curv = a - 2.0 * y1 + b;
+    return curv != 0 ? y1 - (a - b) * (a - b) / (8.0 * curv) : y1;
+  };
+  for (long r = 0; r < R; ++r) {
+    vmax[r] = std::max(vmax[r], refine(r, imx[r]));
+    vmin[r] = std::min(vmin[r], refine(r, imn[r]));
+  }
+}
+}  // namespace
+
 void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, double duration,
                              double dtau, std::vector<double>& vmax, std::vector<double>& vmin) {
   const int nm = fv.size();
   if (!(duration > 0) || nm == 0 || C.rows() == 0) return;
   double w_max = 0;
   for (int m = 0; m < nm; ++m) w_max = std::max(w_max, fv.omega(m));
-  const double step_max = std::min(dtau, 2.0 * kPi / (16.0 * w_max));
+  // 32 samples per period of the fastest mode (or the passage step if finer), with parabolic
+  // refinement: a sinusoid's peak to about 2e-5 (16 samples: 3e-4).
+  const double step_max = std::min(dtau, 2.0 * kPi / (32.0 * w_max));
   const long steps = static_cast<long>(std::ceil(duration / step_max));
   const double step = duration / static_cast<double>(steps);
   // Active rows (their bound can still beat their extremes), sampled in chunks: Y = C_active A.
@@ -268,6 +302,8 @@ void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, 
   for (int r = 0; r < C.rows(); ++r) active[r] = r;
   constexpr long kChunk = 256;
   Eigen::MatrixXd A(nm, kChunk + 2), Ca, Y;
+  std::vector<double> amax, amin;
+  std::vector<long> imx, imn;
   long n0 = 0;  // first sample of the chunk (sample 0 = the exit state)
   while (!active.empty()) {
     const long n1 = std::min(steps, n0 + kChunk + 1);  // samples n0 .. n1
@@ -282,11 +318,13 @@ void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, 
     }
     Ca.resize(static_cast<long>(active.size()), nm);
     for (std::size_t i = 0; i < active.size(); ++i) Ca.row(static_cast<long>(i)) = C.row(active[i]);
-    Y.noalias() = Ca * A.leftCols(cols);
-    for (std::size_t i = 0; i < active.size(); ++i) {
-      const int r = active[i];
-      signed_peaks(Y.data() + i, cols, Y.rows(), vmax[r], vmin[r]);
-    }
+    Y.resize(Ca.rows(), cols);
+    Y.noalias() = Ca.lazyProduct(A.leftCols(cols));
+    amax.resize(active.size());
+    amin.resize(active.size());
+    for (std::size_t i = 0; i < active.size(); ++i) amax[i] = vmax[active[i]], amin[i] = vmin[active[i]];
+    column_peaks(Y, cols, amax.data(), amin.data(), imx, imn);
+    for (std::size_t i = 0; i < active.size(); ++i) vmax[active[i]] = amax[i], vmin[active[i]] = amin[i];
     // Drop rows that the free vibration can no longer push past their extremes.
     const double tau_end = static_cast<double>(n1) * step;
     std::vector<int> still;
@@ -319,25 +357,36 @@ void FieldEnvelope::add_samples(const double* alpha, const double* force, const 
                                 long n) {
   if (n <= 0) return;
   const int nm = field_.modes();
-  const long J = field_.spans() + 1;
-  const Eigen::Map<const Eigen::MatrixXd> A(alpha, nm, n);
-  const Eigen::MatrixXd Yt = A.transpose() * field_.deflection().transpose();  // n x S
-  const Eigen::MatrixXd Mt = A.transpose() * field_.moment().transpose();
-  for (long s = 0; s < Yt.cols(); ++s) {
-    signed_peaks(Yt.data() + s * n, n, 1, dmax_[s], dmin_[s]);
-    signed_peaks(Mt.data() + s * n, n, 1, mmax_[s], mmin_[s]);
-  }
-  // Mode acceleration: exact quasi-static reactions plus the modal dynamic remainder.
-  const Eigen::Map<const Eigen::MatrixXd> F(force, nm, n);
-  Eigen::MatrixXd dyn = A;
-  for (int m = 0; m < nm; ++m) dyn.row(m) -= F.row(m) / (field_.omega()[m] * field_.omega()[m]);
-  const Eigen::Map<const Eigen::MatrixXd> Rqs(reactions_qs, J, n);
-  const Eigen::MatrixXd Rt = (field_.reaction() * dyn + Rqs).transpose();  // n x J
-  const Eigen::MatrixXd Qt = Rqs.transpose();
-  for (long j = 0; j < J; ++j) {
-    signed_peaks(Rt.data() + j * n, n, 1, rmax_[j], rmin_[j]);
-    double lo = std::numeric_limits<double>::infinity();
-    signed_peaks(Qt.data() + j * n, n, 1, rstatic_[j], lo);
+  const long J = field_.spans() + 1, S = static_cast<long>(field_.stations().size());
+  // In chunks of a few hundred samples (overlapping by two, so peaks refine across chunks):
+  // small buffers, reused, instead of station x time matrices.
+  constexpr long kChunk = 192;
+  long c0 = 0;
+  while (true) {
+    const long c1 = std::min(n, c0 + kChunk);
+    const long cols = c1 - c0;
+    const Eigen::Map<const Eigen::MatrixXd> A(alpha + c0 * nm, nm, cols);
+    const Eigen::Map<const Eigen::MatrixXd> F(force + c0 * nm, nm, cols);
+    const Eigen::Map<const Eigen::MatrixXd> Rqs(reactions_qs + c0 * J, J, cols);
+    y_.resize(S, cols);
+    m_.resize(S, cols);
+    y_.noalias() = field_.deflection().lazyProduct(A);  // S x cols (inner dimension: modes)
+    m_.noalias() = field_.moment().lazyProduct(A);
+    column_peaks(y_, cols, dmax_.data(), dmin_.data(), imx_, imn_);
+    column_peaks(m_, cols, mmax_.data(), mmin_.data(), imx_, imn_);
+    // Mode acceleration: exact quasi-static reactions plus the modal dynamic remainder.
+    dyn_ = A;
+    for (int m = 0; m < nm; ++m) dyn_.row(m) -= F.row(m) / (field_.omega()[m] * field_.omega()[m]);
+    r_ = Rqs;
+    r_.noalias() += field_.reaction().lazyProduct(dyn_);  // J x cols
+    // Reactions unrefined: a point load crossing a support puts a kink (not a smooth peak) in
+    // their history, which a parabola would overshoot.
+    column_peaks(r_, cols, rmax_.data(), rmin_.data(), imx_, imn_, false);
+    q_ = Rqs;
+    std::vector<double> lo(J, std::numeric_limits<double>::infinity());
+    column_peaks(q_, cols, rstatic_.data(), lo.data(), imx_, imn_, false);
+    if (c1 >= n) break;
+    c0 = c1 - 2;
   }
 }
 

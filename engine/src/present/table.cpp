@@ -151,7 +151,10 @@ std::string render_tables(const Cube& cube, const TableOptions& o) {
     }
     if (found->trailing != TrailingDim::None)
       throw UsageError("value '" + n + "' has a trailing " +
-                       (found->trailing == TrailingDim::Harmonic ? "harmonic" : "span") +
+                       (found->trailing == TrailingDim::Harmonic  ? "harmonic"
+                        : found->trailing == TrailingDim::Station ? "station"
+                        : found->trailing == TrailingDim::Support ? "support"
+                                                                  : "span") +
                        " dimension; tables show scalar outputs");
     vars.push_back(found);
   }

@@ -36,6 +36,10 @@ const char* trailing_name(TrailingDim t) {
       return "span";
     case TrailingDim::Sample:
       return "sample";
+    case TrailingDim::Station:
+      return "station";
+    case TrailingDim::Support:
+      return "support";
     case TrailingDim::None:
       break;
   }
@@ -46,6 +50,8 @@ TrailingDim trailing_from_name(const std::string& s) {
   if (s == "harmonic") return TrailingDim::Harmonic;
   if (s == "span") return TrailingDim::Span;
   if (s == "sample") return TrailingDim::Sample;
+  if (s == "station") return TrailingDim::Station;
+  if (s == "support") return TrailingDim::Support;
   return TrailingDim::None;
 }
 
@@ -101,6 +107,10 @@ TrailingDim trailing_of(Trailing t) {
       return TrailingDim::Harmonic;
     case Trailing::Span:
       return TrailingDim::Span;
+    case Trailing::Station:
+      return TrailingDim::Station;
+    case Trailing::Support:
+      return TrailingDim::Support;
     case Trailing::None:
       break;
   }
@@ -123,6 +133,10 @@ std::size_t Cube::trailing_length(TrailingDim t) const {
       return span;
     case TrailingDim::Sample:
       return sample;
+    case TrailingDim::Station:
+      return station;
+    case TrailingDim::Support:
+      return support;
     case TrailingDim::None:
       break;
   }
@@ -175,15 +189,19 @@ CubeBuilder::CubeBuilder(const Job& job, const Plan& plan, const std::vector<Out
     if (!known) throw UsageError("output '" + name + "' is not an output of a " + job.study + " study");
   }
 
-  bool any_harmonic = false, any_span = false;
+  bool any_harmonic = false, any_span = false, any_station = false, any_support = false;
   for (const auto* info : chosen) {
     any_harmonic = any_harmonic || info->trailing == Trailing::Harmonic;
     any_span = any_span || info->trailing == Trailing::Span;
+    any_station = any_station || info->trailing == Trailing::Station;
+    any_support = any_support || info->trailing == Trailing::Support;
   }
   // Trailing lengths start at 1 and grow (re-striding the arrays) when a longer case appears:
   // the result is max over cases, whatever the order records arrive in.
   cube.harmonic = any_harmonic ? 1 : 0;
   cube.span = any_span ? 1 : 0;
+  cube.station = any_station ? 1 : 0;
+  cube.support = any_support ? 1 : 0;
   cube.sample = 0;
   for (const auto* info : chosen) {
     CubeVariable v;
@@ -224,9 +242,11 @@ void CubeBuilder::restride(CubeVariable& v, std::size_t old_t, std::size_t new_t
 }
 
 void CubeBuilder::grow(TrailingDim t, std::size_t needed) {
-  std::size_t& current = t == TrailingDim::Harmonic ? cube_.harmonic
-                         : t == TrailingDim::Span   ? cube_.span
-                                                    : cube_.sample;
+  std::size_t& current = t == TrailingDim::Harmonic  ? cube_.harmonic
+                         : t == TrailingDim::Span    ? cube_.span
+                         : t == TrailingDim::Station ? cube_.station
+                         : t == TrailingDim::Support ? cube_.support
+                                                     : cube_.sample;
   if (needed <= current) return;
   for (auto& v : cube_.outputs)
     if (v.trailing == t) restride(v, current, needed);
@@ -398,6 +418,9 @@ void write_cube_file(const Cube& cube, const std::filesystem::path& path) {
   h5::Node harmonic_scale, span_scale;
   if (cube.harmonic > 0) harmonic_scale = trailing_scale(file, TrailingDim::Harmonic, cube.harmonic, 1);
   if (cube.span > 0) span_scale = trailing_scale(file, TrailingDim::Span, cube.span, 1);
+  h5::Node station_scale, support_scale;  // 0-based indices (x_station gives the positions)
+  if (cube.station > 0) station_scale = trailing_scale(file, TrailingDim::Station, cube.station, 0);
+  if (cube.support > 0) support_scale = trailing_scale(file, TrailingDim::Support, cube.support, 0);
 
   // Zip/list members as CF auxiliary coordinates, so xarray lists them under coords.
   std::vector<std::string> aux;
@@ -422,6 +445,8 @@ void write_cube_file(const Cube& cube, const std::filesystem::path& path) {
     attach_sweep(d);
     if (v.trailing == TrailingDim::Harmonic) d.attach_scale(harmonic_scale, static_cast<unsigned>(shape.size()));
     if (v.trailing == TrailingDim::Span) d.attach_scale(span_scale, static_cast<unsigned>(shape.size()));
+    if (v.trailing == TrailingDim::Station) d.attach_scale(station_scale, static_cast<unsigned>(shape.size()));
+    if (v.trailing == TrailingDim::Support) d.attach_scale(support_scale, static_cast<unsigned>(shape.size()));
   }
 
   {
@@ -526,6 +551,8 @@ Cube read_cube(const std::filesystem::path& path) {
   }
   if (file.has_child("harmonic")) cube.harmonic = file.open_dataset("harmonic").shape().front();
   if (file.has_child("span")) cube.span = file.open_dataset("span").shape().front();
+  if (file.has_child("station")) cube.station = file.open_dataset("station").shape().front();
+  if (file.has_child("support")) cube.support = file.open_dataset("support").shape().front();
   auto read_var = [&](const h5::Node& where, const std::string& name) {
     h5::Node d = where.open_dataset(name);
     CubeVariable v;
@@ -622,6 +649,8 @@ Cube merge_cubes(const std::vector<Cube>& parts, const std::vector<std::string>&
   for (const auto& part : parts) {
     merged.harmonic = std::max(merged.harmonic, part.harmonic);
     merged.span = std::max(merged.span, part.span);
+    merged.station = std::max(merged.station, part.station);
+    merged.support = std::max(merged.support, part.support);
     merged.sample = std::max(merged.sample, part.sample);
     for (const auto& h : part.histories) history_names.insert(h.name);
   }
