@@ -216,6 +216,17 @@ std::vector<ParamInfo> build_catalogue() {
             "Table 6.6 reinforced concrete)", 0, true),
       entry("pier_cap_weight", Q::Force, R, "weight carried at the pier top besides the span "
             "(cap, bearings; default 0)", 0, true),
+      entry("pier_feedback", Q::Integer, R, "1: the pier motions act back in the coupled integration "
+            "(support motions as coordinates); 0 (default): piers driven one way", 0, true, 1),
+      // The whole guideway (issue 10).
+      with_default(entry("stations", Q::Integer, R,
+                         "stations per span for the envelopes along the unit, supports included", 1,
+                         true, 1000),
+                   W::Response, 20.0),
+      entry("headway", Q::Length, R,
+            "distance between successive vehicles (front to front): the free vibration after a "
+            "vehicle counts until the next arrives (default: until it has decayed)",
+            0, false),
   };
 }
 
