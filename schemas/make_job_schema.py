@@ -69,6 +69,7 @@ PARAMS = [
     ("camber_max", "Dimensionless", D, "highest camber (units of y*) the design must tolerate (with camber_min)", INF, True, INF, True, None),
     ("check_speeds", "Speeds", D, "lower speeds at which the design is also checked: a list, {from, to, step} or {linspace: [a, b, n]}", None, True, None, True, None),
     ("peak_limit", "Acceleration", D, "limit on the peak body acceleration (optional)", 0, False, INF, True, None),
+    ("stress_from", "Text", D, "moment behind the design stress: moment (governing |M| anywhere on the unit, default), midspan_moment (mid-span, during the passage) or deflection (the report's pi^2 E c y_m / l_s^2)", None, True, None, True, ["moment", "midspan_moment", "deflection"]),
     ("vc_min", "Dimensionless", D, "lower end of the Vc bracket of the design iteration; default 0.05", 0, False, INF, True, None),
     ("vc_max", "Dimensionless", D, "upper end of the Vc bracket of the design iteration; default 4", 0, False, INF, True, None),
     ("steps_per_span", "Integer", B, "time steps per span crossing; default 256", 16, True, 65536, True, None),

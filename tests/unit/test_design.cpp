@@ -46,7 +46,8 @@ TEST(Design, Table44FirstIteration) {
   EXPECT_NEAR(st.limiting_accel / report("limiting_accel_rear"), 1.0, 0.03);
 }
 
-// Seed Table 4.4: I, a, h, f1 within 3 %; y_m and stress within 10 %.
+// Seed Table 4.4: I, a, h, f1 within 3 %; y_m and stress within 10 % (the report's stress
+// convention, stress_from: deflection; docs/design.md).
 TEST(Design, Table44Converged) {
   const DesignResult d = design_guideway(testing::table_4_3_problem());
   ASSERT_TRUE(d.ok) << d.error;
@@ -61,7 +62,11 @@ TEST(Design, Table44Converged) {
   EXPECT_NEAR(d.height / kFt / report("height"), 1.0, 0.03);
   EXPECT_NEAR(d.f1 / report("f1"), 1.0, 0.03);
   EXPECT_NEAR(d.ym / kIn / report("ym"), 1.0, 0.10);
-  EXPECT_NEAR(d.stress / kPsi / report("stress"), 1.0, 0.10);
+  EXPECT_NEAR(d.stress_deflection / kPsi / report("stress"), 1.0, 0.10);
+  std::printf("Table 4.4 stress: moment %.4g psi, midspan_moment %.4g, deflection %.4g (report %.4g)\n",
+              d.stress_moment / kPsi, d.stress_midspan_moment / kPsi, d.stress_deflection / kPsi,
+              report("stress"));
+  EXPECT_DOUBLE_EQ(d.stress, d.stress_moment);  // the default
   // Step 7: the fixed point lies near Vc = 0.489.
   EXPECT_NEAR(d.Vc / report("Vc_second_iteration"), 1.0, 0.03);
   // At the fixed point the design just meets comfort (by construction, to the root tolerance).
@@ -82,6 +87,9 @@ TEST(Design, Tables52to54) {
   std::printf("\nTables 5.2-5.4: engine / report (* = flagged in the data file)\n");
   std::printf("table  W lb   k fv  span |    EI      a      h     f1   ym/ls  stress  yd3/mi | Vc    it\n");
   int flagged = 0;
+  // stress_from (issue 10): the report's stress columns follow sigma = pi^2 E c y_m / l_s^2.
+  std::vector<double> dev_deflection, dev_report_columns;
+  std::vector<std::string> stress_lines;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& row = t.rows[r];
     DesignProblem p = testing::table_4_3_problem();
@@ -109,7 +117,44 @@ TEST(Design, Tables52to54) {
     }
     std::printf("| %.3f %d\n", d.Vc, d.iterations);
     EXPECT_TRUE(d.converged);
+    const double report_stress = t.number(r, "stress_psi");
+    if (flags.find("stress_psi:") == std::string::npos) {
+      dev_deflection.push_back(std::abs(d.stress_deflection / kPsi / report_stress - 1));
+      // The same relation on the report's own columns (its h and y_m = l_s / N), E = 5e6 psi.
+      const double h = t.number(r, "height_ft") * kFt, l = t.number(r, "span_ft") * kFt;
+      const double ym = l / t.number(r, "ls_over_ym");
+      const double sigma = std::numbers::pi * std::numbers::pi * p.E * (h / 2) * ym / (l * l);
+      dev_report_columns.push_back(std::abs(sigma / kPsi / report_stress - 1));
+    }
+    char line[200];
+    std::snprintf(line, sizeof line, "%-5s %6s %2s %2s %5s | %7.0f %7.0f %7.0f | %6.3f %6.3f %6.3f",
+                  row.at("table").c_str(), row.at("weight_lb").c_str(), row.at("k").c_str(),
+                  row.at("fv_hz").c_str(), row.at("span_ft").c_str(), report_stress,
+                  d.stress_deflection / kPsi, d.stress_moment / kPsi,
+                  d.stress_deflection / kPsi / report_stress, d.stress_moment / kPsi / report_stress,
+                  d.stress_moment / d.stress_deflection);
+    stress_lines.emplace_back(line);
   }
+  std::printf("\nStress (psi): report, stress_from deflection, moment (default) | ratios to the "
+              "report, moment / deflection\n");
+  for (const auto& l : stress_lines) std::printf("%s\n", l.c_str());
+  auto stats = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const double within5 = static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return x <= 0.05; })) / static_cast<double>(v.size());
+    return std::pair<double, double>{v[v.size() / 2], within5};
+  };
+  const auto [med_cols, w5_cols] = stats(dev_report_columns);
+  const auto [med_ours, w5_ours] = stats(dev_deflection);
+  std::printf("sigma = pi^2 E (h/2) y_m / l_s^2 on the report's own h, y_m: median |r-1| %.4f, "
+              "within 5 %% %.1f %%\n", med_cols, 100 * w5_cols);
+  std::printf("stress_from deflection on our designs: median |r-1| %.4f, within 5 %% %.1f %% "
+              "(n = %zu)\n", med_ours, 100 * w5_ours, dev_deflection.size());
+  // Issue 10: the report's stress columns follow the half-sine relation (median <= 2 %, >= 90 %
+  // within 5 %). On our own designs the relation inherits the design's differences in h and y_m
+  // (ls_over_ym above: median ~3 %), so there the bound is the deflection column's: median 4 %.
+  EXPECT_LE(med_cols, 0.02);
+  EXPECT_GE(w5_cols, 0.90);
+  EXPECT_LE(med_ours, 0.04);
   std::printf("column        median |r-1|  within 10 %%  within 3 %%  (n)\n");
   std::vector<double> median(cols.size()), within10(cols.size());
   for (std::size_t c = 0; c < cols.size(); ++c) {

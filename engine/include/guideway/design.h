@@ -35,6 +35,14 @@
 
 namespace guideway {
 
+// Which moment sets the design stress sigma = M c / I (docs/design.md):
+//   Moment         the governing |M| anywhere on the unit, sagging or hogging, over the passage and
+//                  the free vibration after it (the field envelope, modal_field.h); the default;
+//   MidspanMoment  the largest mid-span moment during the passage (the engine before issue 10);
+//   Deflection     the report's sigma = pi^2 E c y_m / l_s^2 (the half-sine relation between the
+//                  mid-span deflection during the passage and the moment; seed Tables 5.2-5.7).
+enum class StressFrom { Moment, MidspanMoment, Deflection };
+
 struct DesignProblem {
   // Vehicle (seed Table 4.1 (1)).
   double speed = 0;              // design operating speed v, m/s
@@ -55,6 +63,7 @@ struct DesignProblem {
   // Criteria.
   ComfortSpec comfort;
   double peak_limit = 0;  // m/s^2 on the time-domain peak body acceleration; 0 = none
+  StressFrom stress_from = StressFrom::Moment;
   double camber = 0;      // cosine camber amplitude in y* (histories use this value)
   std::optional<double> camber_min, camber_max;  // tolerance band (both or neither)
   std::vector<double> check_speeds;              // m/s, lower-speed check (seed Fig. 4.4)
@@ -96,7 +105,9 @@ struct DesignResult {
   double y_star = 0;                           // m
   double Ym = 0, Mtm = 0;                      // nondimensional maxima of the passage
   double ym = 0, deflection_ratio = 0;         // m, 1
-  double stress = 0;                           // Pa, extreme fibre
+  double stress = 0;                           // Pa, extreme fibre (by stress_from)
+  double stress_moment = 0, stress_midspan_moment = 0, stress_deflection = 0;  // Pa, each way
+  double M_governing = 0;  // largest |M| on the unit, 2 W l_s / pi^2 (passage and after)
   double concrete_per_length = 0;              // m^3 per m
   double limiting_frequency = 0;               // Hz (NaN: peak criterion)
   int limiting_harmonic = 0;                   // 1-based (0: peak criterion)

@@ -106,6 +106,14 @@ DesignProblem design_problem_from_params(const ParamSet& ps) {
     throw ParamError("comfort", e.what());
   }
   p.peak_limit = number_or(ps, "peak_limit", 0.0);
+  if (const std::string sf = text_or(ps, "stress_from", "moment"); sf == "deflection")
+    p.stress_from = StressFrom::Deflection;
+  else if (sf == "midspan_moment")
+    p.stress_from = StressFrom::MidspanMoment;
+  else if (sf == "moment")
+    p.stress_from = StressFrom::Moment;
+  else
+    throw ParamError("stress_from", "stress_from must be moment, midspan_moment or deflection, got '" + sf + "'");
   p.camber = number_or(ps, "camber", 0.0);
   if (lookup(ps, "camber_min")) p.camber_min = number(ps, "camber_min");
   if (lookup(ps, "camber_max")) p.camber_max = number(ps, "camber_max");

@@ -104,6 +104,11 @@ std::vector<ParamInfo> build_catalogue() {
             "step} or {linspace: [a, b, n]}"),
       entry("peak_limit", Q::Acceleration, D, "limit on the peak body acceleration (optional)", 0,
             false),
+      entry("stress_from", Q::Text, D,
+            "moment behind the design stress: moment (governing |M| anywhere on the unit, "
+            "default), midspan_moment (mid-span, during the passage) or deflection (the report's "
+            "pi^2 E c y_m / l_s^2)",
+            -kInf, true, kInf, true, {"moment", "midspan_moment", "deflection"}),
       entry("vc_min", Q::Dimensionless, D, "lower end of the Vc bracket of the design iteration "
             "(default 0.05)", 0, false),
       entry("vc_max", Q::Dimensionless, D, "upper end of the Vc bracket of the design iteration "

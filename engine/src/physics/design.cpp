@@ -267,14 +267,26 @@ void guideway_outputs(const BeamModes& modes, const DesignProblem& p, const Desi
   PartialProblem pp = partial_problem(p, res.Vc, res.f1 / p.fv, p.camber);
   pp.M = p.weight / kStandardGravity / (res.mass_per_length * p.span_length);
   pp.histories = histories;
+  pp.field = true;  // the governing moment anywhere on the unit
   res.response = solve_partial(modes, pp);
   res.Ym = res.response.Ym;
   res.Mtm = res.response.Mtm;
   res.force_variation = res.response.force_variation;
   res.ym = res.Ym * res.y_star;
   res.deflection_ratio = res.ym / p.span_length;
-  // sigma = Mtm (2 W l_s / pi^2) c / I   (physics.md section 2, seed eq. A.78).
-  res.stress = res.Mtm * (2 * p.weight * p.span_length / (pi * pi)) * st.section.c / res.I;
+  // sigma = M (2 W l_s / pi^2) c / I   (physics.md section 2, seed eq. A.78), M by stress_from.
+  const FieldResult& f = res.response.field;
+  for (std::size_t s = 0; s < f.moment_max.size(); ++s)
+    res.M_governing = std::max({res.M_governing, std::abs(f.moment_max[s]), std::abs(f.moment_min[s])});
+  const double moment_unit = 2 * p.weight * p.span_length / (pi * pi);
+  res.stress_moment = res.M_governing * moment_unit * st.section.c / res.I;
+  res.stress_midspan_moment = res.response.Mtm_passage * moment_unit * st.section.c / res.I;
+  // The report's half-sine relation: sigma = pi^2 E c y_m / l_s^2, y_m during the passage.
+  res.stress_deflection = pi * pi * p.E * st.section.c * res.response.Ym_passage * res.y_star /
+                          (p.span_length * p.span_length);
+  res.stress = p.stress_from == StressFrom::Deflection      ? res.stress_deflection
+               : p.stress_from == StressFrom::MidspanMoment ? res.stress_midspan_moment
+                                                            : res.stress_moment;
   res.concrete_per_length = res.area;
 }
 
