@@ -193,7 +193,9 @@ TEST(ModalField, ModalReactionsConvergeToStatic) {
         worst = std::max(worst, std::abs(R(j) - exact[j]));
         sum += R(j);
       }
-      if (nmodes >= 64) EXPECT_NEAR(sum, 1.0, 0.05) << nmodes;  // it carries the whole load
+      if (nmodes >= 64) {
+        EXPECT_NEAR(sum, 1.0, 0.05) << nmodes;  // it carries the whole load
+      }
     }
     return worst;
   };
@@ -232,6 +234,17 @@ TEST(ModalField, QuasiStaticPassageGivesInfluenceLines) {
       EXPECT_NEAR(r.field.reaction_factor[j], 1.0, 0.01) << j;
     }
   }
+}
+
+// Periodic peaks wrap around: cos(theta + phase) sampled at 64 points with its peak between the
+// last sample and sample 0 is refined like any other (the non-periodic estimate is not).
+TEST(Numerics, PeriodicPeakWrapsAround) {
+  const int P = 64;
+  std::vector<double> v(P);
+  const double phase = 0.3 * 2 * kPi / P;  // the peak lies 0.3 samples before sample 0
+  for (int i = 0; i < P; ++i) v[i] = 2.0 * std::cos(2 * kPi * i / P + phase);
+  EXPECT_NEAR(peak_magnitude_periodic(v), 2.0, 2e-5);
+  EXPECT_LT(peak_magnitude(v), 2.0 - 5e-4);  // unrefined at the end: 0.04 % low here
 }
 
 }  // namespace

@@ -38,6 +38,22 @@ inline double peak_magnitude(const std::vector<double>& v) {
   return peak_magnitude(v.data(), static_cast<long>(v.size()));
 }
 
+// The same for one period of a periodic series (v[n] follows v[n-1]): the parabola wraps around,
+// so a peak on the first or last sample is refined too (issue 10: accelerations were 0.2 % low
+// when the peak fell on sample 0).
+inline double peak_magnitude_periodic(const std::vector<double>& v) {
+  const long n = static_cast<long>(v.size());
+  if (n < 3) return peak_magnitude(v);
+  long best = 0;
+  double vmax = -1;
+  for (long i = 0; i < n; ++i)
+    if (std::abs(v[i]) > vmax) vmax = std::abs(v[i]), best = i;
+  const double y0 = std::abs(v[(best + n - 1) % n]), y2 = std::abs(v[(best + 1) % n]);
+  const double curv = y0 - 2.0 * vmax + y2;
+  if (curv < 0) vmax -= (y0 - y2) * (y0 - y2) / (8.0 * curv);
+  return vmax;
+}
+
 // Cosine camber at chain position X (spans): amplitude (1 - cos 2 pi X) / 2, upward, zero over the
 // piers; zero on the rigid, level approach X < 0 (physics.md section 3).
 inline double camber_at(double amplitude, double X) {

@@ -395,13 +395,13 @@ void vehicle_stage(const PartialProblem& p, long period, PartialResult& r) {
   // Peaks from 32 samples per period of the highest harmonic, refined by a parabola.
   const long P = std::max<long>(64, 32L * H);
   const std::vector<double> hf = harmonic_series(acc_f, P), hr = harmonic_series(acc_r, P);
-  r.peak_accel_front = peak_magnitude(hf.data(), P);
-  r.peak_accel_rear = peak_magnitude(hr.data(), P);
+  r.peak_accel_front = peak_magnitude_periodic(hf);
+  r.peak_accel_rear = peak_magnitude_periodic(hr);
   if (p.M) {
     r.peak_accel_front_g = r.peak_accel_front * g_per_unit;
     r.peak_accel_rear_g = r.peak_accel_rear * g_per_unit;
     const std::vector<double> ff = harmonic_series(frc_f, P), fr = harmonic_series(frc_r, P);
-    r.force_variation = std::max(peak_magnitude(ff.data(), P), peak_magnitude(fr.data(), P));
+    r.force_variation = std::max(peak_magnitude_periodic(ff), peak_magnitude_periodic(fr));
   }
   if (p.histories) {  // on the same front-position grid as the deflection histories
     r.accel_front = harmonic_series(acc_f, period);

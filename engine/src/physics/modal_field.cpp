@@ -292,9 +292,10 @@ void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, 
   if (!(duration > 0) || nm == 0 || C.rows() == 0) return;
   double w_max = 0;
   for (int m = 0; m < nm; ++m) w_max = std::max(w_max, fv.omega(m));
-  // 32 samples per period of the fastest mode (or the passage step if finer), with parabolic
-  // refinement: a sinusoid's peak to about 2e-5 (16 samples: 3e-4).
-  const double step_max = std::min(dtau, 2.0 * kPi / (32.0 * w_max));
+  // 32 samples per period of the fastest mode, with parabolic refinement: a sinusoid's peak to
+  // about 2e-5 (16 samples: 3e-4). The passage step is not needed: the motion is closed form.
+  (void)dtau;
+  const double step_max = 2.0 * kPi / (32.0 * w_max);
   const long steps = static_cast<long>(std::ceil(duration / step_max));
   const double step = duration / static_cast<double>(steps);
   // Active rows (their bound can still beat their extremes), sampled in chunks: Y = C_active A.
