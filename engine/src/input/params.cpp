@@ -177,6 +177,12 @@ std::vector<ParamInfo> build_catalogue() {
       with_default(entry("vc_max", Q::Dimensionless, D,
                          "upper end of the Vc bracket of the design iteration", 0, false, 100),
                    W::Design, 4.0),
+      with_default(entry("stress_from", Q::Text, D,
+                         "moment behind the design stress: moment (governing |M| anywhere on the "
+                         "unit), midspan_moment (mid-span, during the passage) or deflection (the "
+                         "report's pi^2 E c y_m / l_s^2)",
+                         -kInf, true, kInf, true, {"moment", "midspan_moment", "deflection"}),
+                   W::Design, std::string("moment")),
       // Model settings.
       with_default(entry("steps_per_span", Q::Integer, B, "time steps per span crossing", 16, true,
                          65536),
