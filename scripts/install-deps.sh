@@ -15,7 +15,7 @@ TEST_PACKAGES=(
   python3 python3-h5py python3-xarray python3-h5netcdf python3-numpy python3-scipy
   python3-matplotlib python3-jsonschema python3-pytest python3-yaml
   slurm-wlm munge parallel
-  clang libclang-rt-14-dev libfuzzer-14-dev valgrind
+  clang libclang-rt-14-dev libfuzzer-14-dev valgrind ccache
 )
 
 case "${1:-}" in
