@@ -1,4 +1,5 @@
 // `guideway case KEY=VALUE... [--json]`: one case from the command line.
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -110,9 +111,19 @@ void print_text(const CaseSpec& spec, const CaseResult& r, const std::string& sy
   out << "study " << spec.study << ", solver " << (r.solver_used.empty() ? spec.solver : r.solver_used)
       << ": " << (r.status == CaseStatus::Done ? "done" : "failed") << "\n";
   if (!r.error.empty()) out << "error: " << r.error << "\n";
+  // Only the outputs this case computed: an output that is NaN in every slot (an SI companion
+  // without dimensional inputs, a comfort check without `comfort:`, ...) is counted, not printed.
+  // --json stays complete (NaN as null).
+  std::vector<std::string> not_computed;
   for (const OutputInfo& info : outputs_for(spec.study)) {
     const auto it = r.outputs.find(info.name);
     if (it == r.outputs.end()) continue;
+    bool any = false;
+    for (double v : it->second) any = any || !std::isnan(v);
+    if (!any) {
+      not_computed.push_back(info.name);
+      continue;
+    }
     out << "  " << std::left << std::setw(20) << info.name;
     std::string unit = info.units;
     for (double v : it->second) {
@@ -121,6 +132,12 @@ void print_text(const CaseSpec& spec, const CaseResult& r, const std::string& sy
       out << " " << std::setw(11) << std::setprecision(6) << d.value;
     }
     out << "  [" << unit << "] " << info.long_name << "\n";
+  }
+  if (!not_computed.empty()) {
+    out << "  (" << not_computed.size() << " output" << (not_computed.size() == 1 ? " was" : "s were")
+        << " not computed for this case: ";
+    for (std::size_t i = 0; i < not_computed.size(); ++i) out << (i ? ", " : "") << not_computed[i];
+    out << "; --json lists them as null)\n";
   }
 }
 
