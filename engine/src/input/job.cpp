@@ -661,10 +661,24 @@ void read_top(Reader& r, Parsed& p, const YAML::Node& root) {
       p.job.solver = solver.Scalar();
   }
   if (const YAML::Node description = root["description"]) {
-    if (!description.IsScalar() || description.Scalar().find('\n') != std::string::npos)
+    if (!description.IsScalar() || description.Scalar().find('\n') != std::string::npos) {
       r.add(description.Mark(), "description", "expected one line of text, got " +
                                                    (description.IsScalar() ? std::string("several lines")
                                                                            : detail::node_kind(description)));
+    } else {
+      // An escape such as "\0" or "\x07" puts a control character into the text (a NUL would cut the
+      // description stored in the cube): one line of printable text only.
+      const std::string& text = description.Scalar();
+      for (const char c : text) {
+        const auto u = static_cast<unsigned char>(c);
+        if ((u < 0x20 && c != '\t') || u == 0x7F) {
+          char buf[96];
+          std::snprintf(buf, sizeof buf, "control character 0x%02X in the text: expected one line of printable text", u);
+          r.add(description.Mark(), "description", buf);
+          break;
+        }
+      }
+    }
   }
   if (const YAML::Node units = root["units"]) {
     if (!scalar_is(units, {"si", "us"})) {
