@@ -37,9 +37,42 @@ CLI::App* add_table_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"md", "csv", "tidy", "long"}));
   sub->add_option("--units", opts->units, "us (the report's units, default) or si")
       ->check(CLI::IsMember({"us", "si"}));
-  action = [cube_path, opts] {
+  action = [cube_path, opts, sub] {
     const Cube cube = read_cube(*cube_path);
-    std::cout << render_tables(cube, *opts);
+    TableOptions o = *opts;
+    // Defaults that the cube does not sweep (a design study at one k, say) give way to its own
+    // dimensions, so `guideway table CUBE` prints something; an explicit --rows/--cols is kept
+    // and a wrong one is still an error naming it.
+    const auto dim_of = [&cube](const std::string& name) -> long {
+      for (std::size_t d = 0; d < cube.dims.size(); ++d)
+        for (std::size_t c = 0; c < cube.dims[d].coords.size(); ++c)
+          if (cube.dims[d].coords[c].name == name || (cube.dims[d].name == name && c == 0))
+            return static_cast<long>(d);
+      return -1;
+    };
+    if (sub->count("--cols") == 0) {
+      std::vector<std::string> kept;
+      for (const std::string& c : o.cols)
+        if (dim_of(c) >= 0) kept.push_back(c);
+      o.cols = kept;
+    }
+    if (sub->count("--rows") == 0 && dim_of(o.rows) < 0 && !cube.dims.empty()) {
+      std::string row;
+      for (const auto& dim : cube.dims) {
+        bool in_cols = false;
+        for (const std::string& c : o.cols) in_cols = in_cols || dim_of(c) == dim_of(dim.coords.at(0).name);
+        if (!in_cols) {
+          row = dim.coords.at(0).name;
+          break;
+        }
+      }
+      if (row.empty() && sub->count("--cols") == 0) {  // every dimension is a default column
+        row = o.cols.front();
+        o.cols.erase(o.cols.begin());
+      }
+      if (!row.empty()) o.rows = row;
+    }
+    std::cout << render_tables(cube, o);
     return kExitOk;
   };
   return sub;
