@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   const Registration registrations[] = {
       {cli::add_case_command},   {cli::add_run_command},    {cli::add_plan_command},
       {cli::add_validate_command}, {cli::add_status_command}, {cli::add_merge_command},
-      {cli::add_table_command},  {cli::add_slurm_command},  {cli::add_schema_command}};
+      {cli::add_table_command},  {cli::add_slurm_command},  {cli::add_schema_command},
+      {cli::add_export_command}};
   std::size_t i = 0;
   for (const auto& r : registrations) subs.push_back(r.add(app, actions[i++]));
 

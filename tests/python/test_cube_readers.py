@@ -159,3 +159,112 @@ def test_status_command_reads_journal_and_cube(sweep_cube):
                           timeout=60)
     assert proc.returncode == 0
     assert "24 done, 0 failed, 0 pending of 24" in proc.stdout
+
+
+DESIGN_JOB = """guideway: 1
+name: design-small
+study: design
+fixed:
+  weight: 80000 lb
+  pad_length: 30 ft
+  attachment_length: 50 ft
+  fv: 1 Hz
+  xi_v: 0.25
+  K: 10
+  Mu: 0
+  Iv: 1
+  span_length: 100 ft
+  E: 5e6 psi
+  density: 150 lb/ft^3
+  xi_m: 0
+  section: twin_i_beam
+  comfort: dot-tlv-1975
+sweep:
+  - grid:
+      speed: [150 mph, 300 mph]
+      k: [1, 3]
+"""
+
+
+def test_cube_is_self_describing_cf_with_fixed_parameters_and_integers(tmp_path):
+    """Issue 11 item 5 (the cube side): CF Conventions, title and history; fixed parameters as
+    scalar coordinates that to_dataframe() carries as columns; integer quantities as int64; a
+    real long_name and units on every numeric coordinate."""
+    job, path = run_job(tmp_path, DESIGN_JOB, "design-small")
+    with h5py.File(path, "r") as f:
+        assert f.attrs["Conventions"] == "CF-1.8"
+        assert "design-small" in f.attrs["title"]
+        assert "guideway" in f.attrs["history"] and " run " in f.attrs["history"]
+        for name in ("k", "iterations", "converged", "limiting_harmonic"):
+            assert f[name].dtype == np.int64, name
+        assert f["status"].dtype == np.uint8
+        assert set(np.unique(f["converged"][...])) <= {0, 1}
+        # Fixed parameters: scalar datasets in SI with units (80,000 lb = 355.86 kN).
+        assert f["weight"].shape == () and f["weight"].attrs["units"] == "N"
+        np.testing.assert_allclose(f["weight"][()], 80000 * 4.4482216152605, rtol=1e-12)
+        assert f["section"][()].decode() == "twin_i_beam"
+        for name in ("speed", "k", "weight", "span_length", "harmonic"):
+            ln = f[name].attrs["long_name"]
+            ln = ln.decode() if isinstance(ln, bytes) else ln
+            assert ln and ln != name, (name, ln)
+            assert "units" in f[name].attrs, name
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds.attrs["Conventions"] == "CF-1.8"
+        assert "weight" in ds.coords and "span_length" in ds.coords
+        df = ds[["EI", "f1", "iterations"]].to_dataframe().reset_index()
+        assert len(df) == 4  # one row per case
+        for column in ("speed", "k", "weight", "span_length", "E", "EI", "iterations"):
+            assert column in df.columns, column
+        assert (df["weight"] == ds["weight"].values).all()
+
+
+def test_ncdump_shows_the_conventions(sweep_cube):
+    _, path = sweep_cube
+    ncdump = shutil.which("ncdump")
+    if ncdump is None:
+        pytest.skip("ncdump not installed (apt-get install netcdf-bin)")
+    out = subprocess.run([ncdump, "-h", str(path)], capture_output=True, text=True, timeout=60).stdout
+    assert ':Conventions = "CF-1.8"' in out
+    assert "int64 k(k) ;" in out and "double La ;" in out
+
+
+def test_export_writes_one_tidy_row_per_case(tmp_path):
+    """Issue 11 item 5/9: `guideway export` csv|json|netcdf, one row per case with every
+    coordinate and fixed parameter; numbers read back to the cube's doubles exactly."""
+    import csv
+    import json
+    _, path = run_job(tmp_path, SWEEP_JOB, "readers")
+    out = tmp_path / "readers.csv"
+    p = subprocess.run([guideway_binary(), "export", str(path), "-o", str(out)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    rows = list(csv.DictReader(out.open()))
+    with h5py.File(path, "r") as f:
+        ym = f["Ym"][...]
+        assert len(rows) == ym.size == 24
+        for column in ("k", "Vc", "xi_m", "M", "La", "Lp", "case_id", "status", "Ym", "Mtm"):
+            assert column in rows[0], column
+        # C order: k slowest, then Vc, then the zip (xi_m, M together).
+        for i, row in enumerate(rows):
+            a, b, c = np.unravel_index(i, ym.shape)
+            assert float(row["Ym"]) == ym[a, b, c]
+            assert float(row["Vc"]) == f["Vc"][b] and float(row["xi_m"]) == f["xi_m"][c]
+            assert row["status"] == "done" and float(row["La"]) == 0.0
+        af = f["af"][...]
+    long_rows = list(csv.DictReader((tmp_path / "readers.harmonic.csv").open()))
+    assert {"case_id", "harmonic", "af", "ar"} <= set(long_rows[0])
+    assert len(long_rows) == int(np.sum(~np.isnan(af)))  # padding (NaN) rows left out
+    # Re-exporting onto an existing file needs --force (output safety).
+    p = subprocess.run([guideway_binary(), "export", str(path), "-o", str(out)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "--force" in p.stderr
+    p = subprocess.run([guideway_binary(), "export", str(path), "--format", "json"],
+                       capture_output=True, text=True, timeout=60)
+    doc = json.loads(p.stdout)
+    assert len(doc["cases"]) == 24 and doc["units"]["Vc"] == "1"
+    assert doc["cases"][0]["Ym"] == float(ym[0, 0, 0]) and isinstance(doc["cases"][0]["af"], list)
+    nc = tmp_path / "readers.nc"
+    assert subprocess.run([guideway_binary(), "export", str(path), "--format", "netcdf", "-o", str(nc)],
+                          capture_output=True, timeout=60).returncode == 0
+    with xr.open_dataset(nc, engine="h5netcdf") as ds:
+        np.testing.assert_array_equal(ds["Ym"].values, ym)

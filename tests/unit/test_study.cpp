@@ -36,6 +36,8 @@ TEST(RunCase, DimensionalInputsMapToTheReportsGroups) {
     // SI companions need the span's EI and the weight, which only the dimensional case gives
     // (checked in test_response_comfort.cpp).
     if (name == "Ym_m" || name == "Mtm_Nm" || name == "y_star" || name == "freq_hz") continue;
+    // Outputs in metres exist only for a dimensional guideway (NaN in the nondimensional case).
+    if (name == "deflection_max" || name == "deflection_midspan") continue;
     ASSERT_EQ(a.outputs.at(name).size(), values.size()) << name;
     for (std::size_t i = 0; i < values.size(); ++i) {
       if (std::isnan(values[i]) && std::isnan(a.outputs.at(name)[i])) continue;  // no comfort asked

@@ -9,11 +9,16 @@
 //   /status           uint8 [sweep dims], 0 pending 1 done 2 failed (`flag_values`, `flag_meanings`)
 //   /case_id, /error, /solver_used   vlen strings [sweep dims]
 //   /histories/<name> float64 [sweep dims..., sample] with /histories/sample 0..m-1 (when asked)
-//   root attributes   guideway_format=1, engine_version, git_commit, job_sha256, job_yaml, created
+//   /<fixed key>      scalar coordinate per fixed parameter (SI value, `units`, `long_name`)
+//   /guideway/journal_records  the cases' journal records (resume from the cube alone)
+//   Integer quantities (k, modes, harmonics, iterations, converged, limiting_harmonic, verdicts)
+//   are int64, with _FillValue -1 where a cell has no value.
+//   root attributes   Conventions="CF-1.8", title, history, guideway_format=1, engine_version, git_commit, job_sha256, job_yaml, created
 //                     (ISO 8601 UTC), study, solver, job_name; shard parts add shard ("I/N").
 //
-// A cube is written to OUT.h5.tmp-<pid> and rename(2)d into place, so a reader never sees a half
-// written file. The in-memory Cube is the single source both `run` and `merge` write from, which
+// A cube is written to OUT.h5.tmp-<pid> (created exclusively), sealed (hdf5.h "Whole-file
+// seal") and rename(2)d into place, so a reader never sees a half written file and never parses
+// a damaged one. The in-memory Cube is the single source both `run` and `merge` write from, which
 // is what makes a merged cube identical, dataset by dataset, to a single-machine run.
 #pragma once
 
@@ -50,7 +55,7 @@ struct CubeDim {
   bool operator==(const CubeDim&) const = default;
 };
 
-enum class TrailingDim { None, Harmonic, Span, Sample };
+enum class TrailingDim { None, Harmonic, Span, Sample, Station, Support };
 
 struct CubeVariable {
   std::string name;
@@ -62,9 +67,14 @@ struct CubeVariable {
 
 struct Cube {
   std::vector<CubeDim> dims;
+  // The job's fixed parameters as CF scalar coordinates (`/<key>`, listed in every variable's
+  // `coordinates`), except a key that is also an output's or a dimension's name.
+  std::vector<CubeCoordinate> fixed;
   std::size_t harmonic = 0;  // trailing lengths; 0 = no such dimension
   std::size_t span = 0;
   std::size_t sample = 0;
+  std::size_t station = 0;  // stations along the unit (x_station gives their positions)
+  std::size_t support = 0;  // supports 0..k
   std::vector<CubeVariable> outputs;
   std::vector<CubeVariable> histories;
   std::vector<std::uint8_t> status;  // per cell

@@ -49,11 +49,25 @@ const std::vector<OutputInfo> kResponseOutputs = {
     {"Yor_max", "1", "largest downward rear pad deflection, in y*", Trailing::None},
     {"crossings", "1", "unit crossings simulated to reach the steady state (coupled solver)",
      Trailing::None, true},
-    {"pier_motion_max", "1",
-     "largest |pier motion| over the supports (pier model), in y*", Trailing::None, true},
+    // The whole guideway (issue 10; both solvers).
+    {"x_station", "1", "station position along the unit, in spans (0..k)", Trailing::Station},
+    {"deflection_envelope_max", "1", "largest deflection at each station (upward +), passage and free vibration, in y*", Trailing::Station},
+    {"deflection_envelope_min", "1", "smallest deflection at each station (upward +), passage and free vibration, in y*", Trailing::Station},
+    {"moment_envelope_max", "1", "largest bending moment at each station (sagging +), in 2 W l_s / pi^2", Trailing::Station},
+    {"moment_envelope_min", "1", "smallest bending moment at each station (sagging +), in 2 W l_s / pi^2", Trailing::Station},
+    {"M_sag_max", "1", "largest sagging moment over the unit, in 2 W l_s / pi^2", Trailing::None},
+    {"x_sag_max", "1", "station of M_sag_max, in spans", Trailing::None},
+    {"M_hog_max", "1", "largest hogging moment over the interior supports (NaN for k = 1), in 2 W l_s / pi^2", Trailing::None},
+    {"x_hog_max", "1", "support of M_hog_max, in spans", Trailing::None},
+    {"reaction_max", "1", "largest upward reaction at each support, in W", Trailing::Support},
+    {"reaction_factor", "1", "reaction_max over the quasi-static maximum of the same loads", Trailing::Support},
+    {"deflection_max", "m", "largest deflection magnitude over the unit (NaN without a dimensional span)", Trailing::None},
+    {"deflection_midspan", "m", "largest mid-span deflection magnitude of each span (NaN without a dimensional span)", Trailing::Span},
+    {"pier_motion_max", "1", "largest |pier motion| at each support (pier model), in y*",
+     Trailing::Support, true},
     {"pier_motion_ratio", "1",
-     "largest pier motion over the largest mid-span deflection of the spans beside it, over the "
-     "supports (pier model)", Trailing::None, true},
+     "largest pier motion over the largest mid-span deflection of the spans beside it (pier model)",
+     Trailing::Support, true},
     {"pier_rms_change", "1",
      "largest change of the body rms per harmonic (against the largest harmonic) when the pier "
      "motion is added to the guideway profile (pier model)", Trailing::None, true},
@@ -160,6 +174,12 @@ PartialProblem response_problem(const ParamSet& p) {
     need_span("weight");
     q.M = *w / (kStandardGravity * span.rho_a * *length);
   }
+  q.field = true;
+  if (auto st = find_number(p, "stations")) q.stations = static_cast<int>(*st);
+  if (auto hw = find_number(p, "headway")) {
+    if (!length) throw ParamError("headway", "headway (a distance) needs span_length");
+    q.headway = *hw / *length;
+  }
   return q;
 }
 
@@ -185,6 +205,40 @@ void put_common(CaseResult& r, const Result& s) {
   r.outputs["br"] = s.br;
   put(r, "Yof_max", s.Yof_max);
   put(r, "Yor_max", s.Yor_max);
+}
+
+// y* = 2 W l_s^3 / (pi^4 EI) in m, when the case gives a dimensional guideway and a weight.
+std::optional<double> deflection_unit(const ParamSet& p) {
+  const SpanProperties span = span_properties(p);
+  const std::optional<double> length = find_number(p, "span_length"), weight = find_number(p, "weight");
+  if (!span.known || !length || !weight) return std::nullopt;
+  return 2.0 * *weight * std::pow(*length, 3) / (std::pow(kPi, 4) * span.EI);
+}
+
+// The field along the unit (modal_field.h), from either solver's result.
+template <class Result>
+void put_field(CaseResult& r, const Result& s, std::optional<double> y_star) {
+  if (!s.has_field) return;
+  const FieldResult& f = s.field;
+  r.outputs["x_station"] = f.x_station;
+  r.outputs["deflection_envelope_max"] = f.deflection_max;
+  r.outputs["deflection_envelope_min"] = f.deflection_min;
+  r.outputs["moment_envelope_max"] = f.moment_max;
+  r.outputs["moment_envelope_min"] = f.moment_min;
+  put(r, "M_sag_max", f.M_sag_max);
+  put(r, "x_sag_max", f.x_sag_max);
+  put(r, "M_hog_max", f.M_hog_max);
+  put(r, "x_hog_max", f.x_hog_max);
+  r.outputs["reaction_max"] = f.reaction_max;
+  r.outputs["reaction_factor"] = f.reaction_factor;
+  double dmax = 0;
+  for (std::size_t i = 0; i < f.deflection_max.size(); ++i)
+    dmax = std::max({dmax, std::abs(f.deflection_max[i]), std::abs(f.deflection_min[i])});
+  put(r, "deflection_max", y_star ? dmax * *y_star : kNaN);
+  std::vector<double> mid(s.Ym_span.size(), kNaN);
+  if (y_star)
+    for (std::size_t i = 0; i < mid.size(); ++i) mid[i] = s.Ym_span[i] * *y_star;
+  r.outputs["deflection_midspan"] = mid;
 }
 
 void put_partial(CaseResult& r, const PartialResult& s) {
@@ -269,6 +323,9 @@ CoupledProblem coupled_problem(const PartialProblem& q, const ParamSet& p) {
   c.max_crossings = get_int(p, "max_crossings");
   c.histories = q.histories;
   c.piers = pier_model(p);
+  c.field = q.field;
+  c.stations = q.stations;
+  c.headway = q.headway;
   return c;
 }
 
@@ -284,9 +341,9 @@ void put_coupled(CaseResult& r, const CoupledResult& s) {
   put(r, "force_variation", s.force_variation);
   put(r, "crossings", s.crossings);
   const bool piers = !s.pier_motion_max.empty();
-  auto largest = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
-  put(r, "pier_motion_max", piers ? largest(s.pier_motion_max) : kNaN);
-  put(r, "pier_motion_ratio", piers ? largest(s.pier_motion_ratio) : kNaN);
+  const std::vector<double> none(s.Ym_span.size() + 1, kNaN);  // supports 0..k
+  r.outputs["pier_motion_max"] = piers ? s.pier_motion_max : none;
+  r.outputs["pier_motion_ratio"] = piers ? s.pier_motion_ratio : none;
   put(r, "pier_rms_change", piers ? s.pier_rms_change : kNaN);
 }
 
@@ -401,10 +458,34 @@ void put_dimensional(CaseResult& r, const Scales& sc, const ParamSet& p) {
   put(r, "comfort_ok", worst <= 1.0 + 1e-9 ? 1.0 : 0.0);
 }
 
+// Largest change of an rms harmonic (front or rear) between two runs, against the largest one.
+double rms_change(const CoupledResult& a, const CoupledResult& b) {
+  double change = 0, scale = 0;
+  for (std::size_t i = 0; i < b.rms_front.size(); ++i) {
+    change = std::max({change, std::abs(a.rms_front[i] - b.rms_front[i]),
+                       std::abs(a.rms_rear[i] - b.rms_rear[i])});
+    scale = std::max({scale, b.rms_front[i], b.rms_rear[i]});
+  }
+  return scale > 0 ? change / scale : 0.0;
+}
+
 CaseResult run_coupled(const PartialProblem& q, const ParamSet& p) {
-  const CoupledResult s = solve_coupled(coupled_problem(q, p));
+  CoupledProblem c = coupled_problem(q, p);
+  if (auto fb = find_number(p, "pier_feedback"); fb && *fb != 0) {
+    if (!c.piers) throw ParamError("pier_feedback", "pier_feedback needs the pier model: give pier_height");
+    c.pier_feedback = true;
+  }
+  CoupledResult s = solve_coupled(c);
+  if (c.pier_feedback) {  // with against without the piers: the vehicle's rms change
+    CoupledProblem rigid = c;
+    rigid.piers.reset();
+    rigid.pier_feedback = false;
+    rigid.histories = false;
+    s.pier_rms_change = rms_change(s, solve_coupled(rigid));
+  }
   CaseResult r;
   put_coupled(r, s);
+  put_field(r, s, deflection_unit(p));
   put_dimensional(r, scales_of(q, p), p);
   if (q.histories) put_coupled_histories(r, s);
   r.solver_used = "coupled";
@@ -415,6 +496,7 @@ CaseResult run_partial(const PartialProblem& q, const ParamSet& p) {
   const PartialResult s = solve_partial(q);
   CaseResult r;
   put_partial(r, s);
+  put_field(r, s, deflection_unit(p));
   put_dimensional(r, scales_of(q, p), p);
   if (q.histories) put_partial_histories(r, s, q.k);
   r.solver_used = "partial";
@@ -440,6 +522,7 @@ CaseResult run_auto(const PartialProblem& q, const ParamSet& p) {
     r = run_coupled(q, p);
   } else {
     put_partial(r, s);
+    put_field(r, s, deflection_unit(p));
     put_dimensional(r, scales_of(q, p), p);
     if (q.histories) put_partial_histories(r, s, q.k);
     r.solver_used = "partial";

@@ -240,16 +240,17 @@ void midspan_maxima(const BeamModes& modes, const PartialProblem& p, const Modal
   r.Ym_span_passage = r.Ym_span;
   r.Mtm_span_passage = r.Mtm_span;
   {
+    // The free vibration's own extremes (one sampling), then merged with the passage's.
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<double> fmax(2 * k, -inf), fmin(2 * k, inf);
     free_vibration_extremes(fv, C, duration, hist.grid.dtau, fmax, fmin);
-    for (int i = 0; i < k; ++i) {
-      if (duration <= 0) break;
-      r.Ym_free = std::max({r.Ym_free, fmax[i], -fmin[i]});
-      r.Mtm_free = std::max({r.Mtm_free, fmax[k + i], -fmin[k + i]});
+    for (int i = 0; i < 2 * k && duration > 0; ++i) {
+      if (i < k) r.Ym_free = std::max({r.Ym_free, fmax[i], -fmin[i]});
+      else r.Mtm_free = std::max({r.Mtm_free, fmax[i], -fmin[i]});
+      vmax[i] = std::max(vmax[i], fmax[i]);
+      vmin[i] = std::min(vmin[i], fmin[i]);
     }
   }
-  free_vibration_extremes(fv, C, duration, hist.grid.dtau, vmax, vmin);
   if (p.histories) {  // on the passage step
     const long n = static_cast<long>(std::floor(duration / hist.grid.dtau)) + 1;
     r.free_tau.resize(n);
@@ -394,13 +395,13 @@ void vehicle_stage(const PartialProblem& p, long period, PartialResult& r) {
   // Peaks from 32 samples per period of the highest harmonic, refined by a parabola.
   const long P = std::max<long>(64, 32L * H);
   const std::vector<double> hf = harmonic_series(acc_f, P), hr = harmonic_series(acc_r, P);
-  r.peak_accel_front = peak_magnitude(hf.data(), P);
-  r.peak_accel_rear = peak_magnitude(hr.data(), P);
+  r.peak_accel_front = peak_magnitude_periodic(hf);
+  r.peak_accel_rear = peak_magnitude_periodic(hr);
   if (p.M) {
     r.peak_accel_front_g = r.peak_accel_front * g_per_unit;
     r.peak_accel_rear_g = r.peak_accel_rear * g_per_unit;
     const std::vector<double> ff = harmonic_series(frc_f, P), fr = harmonic_series(frc_r, P);
-    r.force_variation = std::max(peak_magnitude(ff.data(), P), peak_magnitude(fr.data(), P));
+    r.force_variation = std::max(peak_magnitude_periodic(ff), peak_magnitude_periodic(fr));
   }
   if (p.histories) {  // on the same front-position grid as the deflection histories
     r.accel_front = harmonic_series(acc_f, period);
