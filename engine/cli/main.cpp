@@ -2,6 +2,7 @@
 // line, runs the chosen subcommand, and maps every typed error to its exit code (errors.h).
 #include <iostream>
 #include <string>
+#include <iterator>
 #include <vector>
 
 #include "commands.h"
@@ -32,13 +33,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("guideway ") + engine_version() + " (git " +
                                         git_commit() + ")");
 
-  std::vector<cli::Action> actions(9);
   std::vector<CLI::App*> subs;
   const Registration registrations[] = {
       {cli::add_case_command},   {cli::add_run_command},    {cli::add_plan_command},
       {cli::add_validate_command}, {cli::add_status_command}, {cli::add_merge_command},
       {cli::add_table_command},  {cli::add_slurm_command},  {cli::add_schema_command},
       {cli::add_export_command}};
+  // One action per registration: a fixed count went stale when `export` was added (SIGSEGV at start).
+  std::vector<cli::Action> actions(std::size(registrations));
   std::size_t i = 0;
   for (const auto& r : registrations) subs.push_back(r.add(app, actions[i++]));
 
