@@ -313,3 +313,38 @@ def test_slurm_script_quotes_hostile_paths(tmp_path):
     env = dict(os.environ, PATH=f"{fake}:{os.environ['PATH']}")
     subprocess.run(["bash", str(d / "s.sh")], cwd=d, capture_output=True, timeout=10, env=env)
     assert not list(tmp_path.rglob("PWNED*"))
+
+
+# ---- every command starts (a stale action table made all of them SIGSEGV after `export` was added)
+@pytest.mark.parametrize("command", ["case", "run", "plan", "validate", "status", "merge", "table",
+                                     "slurm", "export"])
+def test_every_command_starts(tmp_path, command):
+    assert gw([command, "--help"], tmp_path).returncode == 0
+    assert gw(["--version"], tmp_path).returncode == 0
+
+
+# ---- export: output safety and damaged input ----------------------------------------------------
+@pytest.mark.parametrize("target", ["notes.txt", "c.h5", "link.csv", "j.yaml"])
+def test_export_never_overwrites_what_it_should_not(job, target):
+    assert gw(["run", "-q", "j.yaml", "-o", "c.h5"], job).returncode == 0
+    (job / "notes.txt").write_text("keep\n")
+    os.symlink(job / "notes.txt", job / "link.csv")
+    before = {p.name: digest(p) for p in job.iterdir() if p.is_file()}
+    p = gw(["export", "c.h5", "--format", "csv", "-o", target], job)
+    refused(p, 2, target)
+    assert {p.name: digest(p) for p in job.iterdir() if p.is_file()} == before
+
+
+def test_export_json_is_valid_and_damaged_cube_is_refused(job):
+    import json
+    assert gw(["run", "-q", "j.yaml", "-o", "c.h5"], job).returncode == 0
+    data = json.loads(gw(["export", "c.h5", "--format", "json"], job).stdout)
+    assert data
+    c = job / "c.h5"
+    b = bytearray(c.read_bytes())
+    b[len(b) // 3] ^= 0x01  # one bit
+    c.write_bytes(bytes(b))
+    for args in (["export", "c.h5", "--format", "csv"], ["merge", "c.h5", "-o", "m.h5"]):
+        p = gw(args, job)
+        refused(p, 3, "c.h5")
+    assert not (job / "m.h5").exists()
