@@ -348,3 +348,24 @@ def test_export_json_is_valid_and_damaged_cube_is_refused(job):
         p = gw(args, job)
         refused(p, 3, "c.h5")
     assert not (job / "m.h5").exists()
+
+
+def test_sigint_during_run_exits_130_within_a_second_and_resumes(tmp_path):
+    import signal
+    import time
+    text = TINY.replace("name: tiny", "name: sig").replace(
+        "grid: {Vc: [0.5, 0.6]}",
+        "grid: {Vc: {from: 0.01, to: 3.0, step: 0.01}, xi_v: {from: 0.01, to: 0.5, step: 0.01}}")
+    (tmp_path / "s.yaml").write_text(text)
+    p = subprocess.Popen([guideway_binary(), "run", "-q", "-j", "1", "s.yaml", "-o", "s.h5"], cwd=tmp_path,
+                         stderr=subprocess.PIPE, text=True, preexec_fn=_limit)
+    time.sleep(1.0)
+    t0 = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=10)
+    assert time.monotonic() - t0 < 1.0  # issue 12: SIGINT honoured within a second
+    assert p.returncode == 130, err
+    assert "resume" in err
+    assert not list(tmp_path.glob("*.lock")) and not list(tmp_path.glob("*.tmp*"))
+    st = gw(["status", "s.h5"], tmp_path)
+    assert st.returncode == 0 and "of 15000" in st.stdout
