@@ -1,6 +1,6 @@
 // Exact one-step map of a damped oscillator under forcing linear over the step (first-order
 // hold):  a'' + 2 zeta w a' + w^2 a = F(t),  x = (a, a'),  x1 = Phi x0 + G0 F0 + G1 F1.
-// The step of the partially coupled solver (constant_force.cpp), shared by the partial-error
+// The step of the partially coupled solver (constant_force.cpp), also used by the partial-error
 // estimate (partial_error.h) and the pier model (pier.h). Header-only; any consistent time unit.
 #pragma once
 

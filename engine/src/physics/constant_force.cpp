@@ -12,36 +12,11 @@
 #include <string>
 
 #include "guideway/numerics.h"
+#include "guideway/hold_step.h"
 #include "guideway/validate.h"
 
 namespace guideway {
 namespace {
-
-// Exact one-step map of  a'' + 2 z w a' + w^2 a = F(tau)  for F linear over the step
-// (first-order hold):  x1 = Phi x0 + G0 F0 + G1 F1,  x = (a, a').
-struct HoldStep {
-  Eigen::Matrix2d Phi;
-  Eigen::Vector2d G0, G1;
-};
-
-HoldStep first_order_hold(double w, double zeta, double dt) {
-  // Augmented state (a, a', F, F') with F' constant; its exponential gives all three maps.
-  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
-  A(0, 1) = 1.0;
-  A(1, 0) = -w * w;
-  A(1, 1) = -2.0 * zeta * w;
-  A(1, 2) = 1.0;
-  A(2, 3) = 1.0;
-  const Eigen::Matrix4d E = (A * dt).exp();
-  HoldStep h;
-  h.Phi = E.block<2, 2>(0, 0);
-  const Eigen::Vector2d gu = E.block<2, 1>(0, 2);
-  const Eigen::Vector2d gd = E.block<2, 1>(0, 3);
-  h.G1 = gd / dt;
-  h.G0 = gu - h.G1;
-  return h;
-}
-
 
 // ---- Stage 1: the passage. Modal coordinates of one unit while the vehicle crosses it. ----
 
