@@ -14,7 +14,7 @@ add_dependencies(guideway_fuzz_core guideway_version)
 target_include_directories(guideway_fuzz_core PUBLIC ${CMAKE_SOURCE_DIR}/engine/include)
 target_include_directories(guideway_fuzz_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(guideway_fuzz_core
-  PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
+  PUBLIC guideway_physics Eigen3::Eigen yaml-cpp TBB::tbb ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 target_compile_definitions(guideway_fuzz_core PUBLIC ${HDF5_DEFINITIONS})
 foreach(name job journal)
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp)
