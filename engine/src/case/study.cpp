@@ -207,14 +207,6 @@ void put_common(CaseResult& r, const Result& s) {
   put(r, "Yor_max", s.Yor_max);
 }
 
-// y* = 2 W l_s^3 / (pi^4 EI) in m, when the case gives a dimensional guideway and a weight.
-std::optional<double> deflection_unit(const ParamSet& p) {
-  const SpanProperties span = span_properties(p);
-  const std::optional<double> length = find_number(p, "span_length"), weight = find_number(p, "weight");
-  if (!span.known || !length || !weight) return std::nullopt;
-  return 2.0 * *weight * std::pow(*length, 3) / (std::pow(kPi, 4) * span.EI);
-}
-
 // The field along the unit (modal_field.h), from either solver's result.
 template <class Result>
 void put_field(CaseResult& r, const Result& s, std::optional<double> y_star) {
@@ -458,6 +450,14 @@ void put_dimensional(CaseResult& r, const Scales& sc, const ParamSet& p) {
   put(r, "comfort_ok", worst <= 1.0 + 1e-9 ? 1.0 : 0.0);
 }
 
+// The field along the unit and the SI companions, on one set of scales (y* once).
+template <class Result>
+void put_scaled(CaseResult& r, const Result& s, const PartialProblem& q, const ParamSet& p) {
+  const Scales sc = scales_of(q, p);
+  put_field(r, s, sc.y_star);
+  put_dimensional(r, sc, p);
+}
+
 // Largest change of an rms harmonic (front or rear) between two runs, against the largest one.
 double rms_change(const CoupledResult& a, const CoupledResult& b) {
   double change = 0, scale = 0;
@@ -485,8 +485,7 @@ CaseResult run_coupled(const PartialProblem& q, const ParamSet& p) {
   }
   CaseResult r;
   put_coupled(r, s);
-  put_field(r, s, deflection_unit(p));
-  put_dimensional(r, scales_of(q, p), p);
+  put_scaled(r, s, q, p);
   if (q.histories) put_coupled_histories(r, s);
   r.solver_used = "coupled";
   return r;
@@ -496,8 +495,7 @@ CaseResult run_partial(const PartialProblem& q, const ParamSet& p) {
   const PartialResult s = solve_partial(q);
   CaseResult r;
   put_partial(r, s);
-  put_field(r, s, deflection_unit(p));
-  put_dimensional(r, scales_of(q, p), p);
+  put_scaled(r, s, q, p);
   if (q.histories) put_partial_histories(r, s, q.k);
   r.solver_used = "partial";
   return r;
@@ -522,8 +520,7 @@ CaseResult run_auto(const PartialProblem& q, const ParamSet& p) {
     r = run_coupled(q, p);
   } else {
     put_partial(r, s);
-    put_field(r, s, deflection_unit(p));
-    put_dimensional(r, scales_of(q, p), p);
+    put_scaled(r, s, q, p);
     if (q.histories) put_partial_histories(r, s, q.k);
     r.solver_used = "partial";
   }
