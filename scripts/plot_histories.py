@@ -8,6 +8,7 @@ per case (every swept dimension not fixed by --select gives columns):
   accelerations  front and rear body accelerations at the attachment points        (Figs. 3.18-3.19)
   forces         front and rear suspension forces on the guideway, P/W              (Figs. 3.16-3.17)
   midspan        mid-span deflection of every span during one passage
+  reactions      reaction of every support during one passage, in W (needs the field outputs)
 
 against nondimensional time Vc tau / 2 pi, which is the front pad position in spans (0 = front pad
 over the first support of a unit; the steady histories cover one unit, 0..k). With --compare a
@@ -57,7 +58,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("cube", help="result cube with /histories")
     p.add_argument("--compare", metavar="CUBE2", help="second cube drawn dashed (e.g. the coupled solver)")
     p.add_argument("--kind", default="",
-                   help="comma-separated: deflections, accelerations, forces, midspan "
+                   help="comma-separated: deflections, accelerations, forces, midspan, reactions "
                         "(default deflections; with --compare accelerations,forces,deflections)")
     p.add_argument("--select", action="append", default=[], metavar="NAME=VALUE",
                    help="hold a swept dimension at one value (Vc=2, k=1, zip1=#0)")
@@ -116,9 +117,10 @@ def build(args, cube: Optional[gc.Cube] = None, other: Optional[gc.Cube] = None)
         raise gc.CubeError(f"{cube.path}: no /histories; run the job with `outputs: [histories, ...]`")
     kinds = [k.strip() for k in args.kind.split(",") if k.strip()] or (
         ["accelerations", "forces", "deflections"] if other else ["deflections"])
+    passage_kinds = {"midspan": ("midspan_deflection_span", "span"), "reactions": ("reaction_support", "support")}
     for k in kinds:
-        if k not in KINDS and k != "midspan":
-            raise gc.CubeError(f"--kind {k}: expected one of {', '.join(list(KINDS) + ['midspan'])}")
+        if k not in KINDS and k not in passage_kinds:
+            raise gc.CubeError(f"--kind {k}: expected one of {', '.join(list(KINDS) + list(passage_kinds))}")
     select = gc.parse_selections(args.select, cube)
     for name in select:
         if name not in [d.name for d in cube.dims]:
@@ -156,11 +158,12 @@ def build(args, cube: Optional[gc.Cube] = None, other: Optional[gc.Cube] = None)
                     if vc is None:
                         raise gc.CubeError(f"{source.path}: --tau needs Vc (swept or fixed)")
                     xscale = 2.0 * math.pi / vc
-                if kind == "midspan":
+                if kind in passage_kinds:  # one curve per span / support, against passage_s
+                    prefix, what = passage_kinds[kind]
                     xs = history(source, "passage_s", idx)
-                    names = sorted((n for n in source.histories if n.startswith("midspan_deflection_span")),
-                                   key=lambda n: int(n.rsplit("span", 1)[1]))
-                    pairs = [(n, f"span {n.rsplit('span', 1)[1]}") for n in names]
+                    names = sorted((n for n in source.histories if n.startswith(prefix)),
+                                   key=lambda n: int(n[len(prefix):]))
+                    pairs = [(n, f"{what} {n[len(prefix):]}") for n in names]
                 else:
                     xs = history(source, "s", idx)
                     front, rear, _ = KINDS[kind]
@@ -191,8 +194,13 @@ def build(args, cube: Optional[gc.Cube] = None, other: Optional[gc.Cube] = None)
                     f"{cube.path}: no {KINDS[kind][0]}/{KINDS[kind][1]} histories to draw for --kind {kind}"
                     + (" (the partially coupled solver records body accelerations only with a vehicle: "
                        "give Omega or fv; forces need solver: coupled)" if kind != "deflections" else ""))
+            if kind == "reactions" and not any("reaction_support0" in s.histories for s, _ in sources):
+                ax._guideway_empty_reason = (
+                    f"{cube.path}: no reaction_support histories to draw for --kind reactions (they need "
+                    "the field along the unit: keep an envelope output such as reaction_max in outputs)")
             if col == 0:
-                ylabel = "mid-span deflection [y*]" if kind == "midspan" else KINDS[kind][2]
+                ylabel = {"midspan": "mid-span deflection [y*]", "reactions": "support reaction [W]"}.get(
+                    kind) or KINDS[kind][2]
                 if kind == "accelerations" and args.g:
                     ylabel = "body acceleration [g]"
                 ax.set_ylabel(ylabel, fontsize=9)

@@ -173,6 +173,10 @@ struct CoupledResult {
   int steps_per_span = 0;    // grid actually used
   // Histories of the steady crossing (when asked), at s = 0 .. k - ds.
   std::vector<double> s, Yof, Yor, accel_front, accel_rear, force_front, force_rear;
+  // With histories and the field (or piers): the reference unit's support reactions over its
+  // life (modal_field.h support_reactions, in W, upward on the beam), (k+1) per sample of
+  // passage_s (the first pad's position relative to the unit's start, spans), point-major.
+  std::vector<double> passage_s, passage_reactions;
   // With piers (support j = 0..k of a unit; support k is support 0 of the next unit, the same
   // pier): reactions in W (support_reactions.h), pier motions in y*.
   std::vector<double> reaction_max;       // largest downward reaction on the pier, W

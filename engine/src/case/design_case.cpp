@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include "guideway/design_case.h"
@@ -75,6 +76,43 @@ std::vector<double> speeds_from_text(const std::string& text) {
 }
 
 std::vector<double> scalar(double v) { return {v}; }
+
+// modes_up_to in a design (docs/design.md "Modes by frequency"): the count every mode up to
+// max(cutoff, 1.5 f1, f3) of a span needs depends on its f1, which the design finds. Start from
+// the span of the first guess (f* = v / (l_s vc_initial)); design with that count; recount from
+// the designed f1; redesign until the count repeats. A cycle of counts (a mode at the cutoff
+// moving across it as the design moves) settles on the largest count of the cycle, which holds
+// every mode its own design's cutoff asks for. At most 6 designs; `modes_used` is the count.
+DesignResult design_with_mode_cutoff(DesignProblem p, double cutoff, bool histories, int& modes_used) {
+  auto count = [&](double f1) {
+    try {
+      return modes_for_cutoff(p.k, cutoff / f1, 50 * p.k);
+    } catch (const std::invalid_argument& e) {
+      throw ParamError("modes_up_to", "modes_up_to: " + std::string(e.what()) + " (f1 = " + std::to_string(f1) +
+                                          " Hz; at most 50 modes per span)");
+    }
+  };
+  std::map<int, std::pair<DesignResult, int>> tried;  // count -> its design, the count it asks
+  int n = count(p.speed / (p.span_length * p.vc_initial));
+  while (tried.count(n) == 0) {
+    if (tried.size() == 6)
+      throw ParamError("modes_up_to", "modes_up_to: the mode count did not settle in 6 designs; "
+                                      "give modes instead");
+    p.modes = n;
+    DesignResult d = design_guideway(p, histories);
+    const int want = d.ok ? count(d.f1) : n;
+    if (want == n) {
+      modes_used = n;
+      return d;
+    }
+    tried.emplace(n, std::make_pair(std::move(d), want));
+    n = want;
+  }
+  int largest = n;  // n is on a cycle: follow it once
+  for (int m = tried.at(n).second; m != n; m = tried.at(m).second) largest = std::max(largest, m);
+  modes_used = largest;
+  return std::move(tried.at(largest).first);
+}
 
 }  // namespace
 
@@ -180,6 +218,8 @@ const std::vector<OutputInfo>& design_outputs() {
        Trailing::None, false},
       {"iterations", "1", "evaluations of the Vc fixed-point function", Trailing::None, false},
       {"converged", "1", "1 if the Vc root-finder met its tolerance", Trailing::None, false},
+      {"modes_used", "1", "beam modes of the unit in the design (modes, or the count modes_up_to settles on)",
+       Trailing::None, false},
       // Extras.
       {"mass_per_length", "kg/m", "span mass per unit length rho a", Trailing::None, false},
       {"y_star", "m", "reference deflection y* = 2 W l_s^3 / (pi^4 EI)", Trailing::None, false},
@@ -218,9 +258,14 @@ CaseResult run_design_case(const ParamSet& completed, bool histories) {
   out.solver_used = "partial";
   try {
     const DesignProblem p = design_problem_from_params(completed);
-    const DesignResult d = design_guideway(p, histories);
+    int modes_used = p.modes > 0 ? p.modes : p.k;
+    const ParamValue* cutoff = lookup(completed, "modes_up_to");
+    const DesignResult d = cutoff ? design_with_mode_cutoff(p, number(completed, "modes_up_to"),
+                                                            histories, modes_used)
+                                  : design_guideway(p, histories);
     out.outputs["iterations"] = scalar(d.iterations);
     out.outputs["converged"] = scalar(d.converged ? 1.0 : 0.0);
+    out.outputs["modes_used"] = scalar(modes_used);
     if (!d.ok) {
       out.status = CaseStatus::Failed;
       out.error = d.error;

@@ -75,6 +75,8 @@ const std::vector<OutputInfo> kResponseOutputs = {
     {"deck_accel_max_g", "1", "deck_accel_max in g", Trailing::None},
     {"deck_accel_midspan_g", "1", "deck_accel_midspan in g", Trailing::Span},
     {"x_deck_accel_max", "1", "station of deck_accel_max, in spans", Trailing::None},
+    {"deck_accel_envelope", "m/s^2", "largest vertical deck acceleration |y''| at each station, passage and free vibration (NaN without a dimensional span)", Trailing::Station},
+    {"deck_accel_envelope_g", "1", "deck_accel_envelope in g", Trailing::Station},
     {"modes_used", "1", "beam modes of the unit in this case (modes, or the count modes_up_to sets)", Trailing::None},
     {"phi_dyn", "1", "dynamic factor: largest |deflection| over the unit (passage and free vibration) over the largest quasi-static one of the same loads and modes", Trailing::None},
     {"phi_dyn_moment", "1", "dynamic factor of the bending moment: largest |moment| over the unit over the largest quasi-static one", Trailing::None},
@@ -290,6 +292,14 @@ void put_field(CaseResult& r, const Result& s, std::optional<double> y_star,
   }
   r.outputs["deck_accel_midspan"] = acc;
   r.outputs["deck_accel_midspan_g"] = acc_g;
+  // At every station; |.| turns the -0 of a support (max(0, -0)) into 0, a magnitude.
+  std::vector<double> env(f.accel_max.size()), env_g(env.size());
+  for (std::size_t i = 0; i < env.size(); ++i) {
+    env[i] = std::abs(f.accel_max[i]) * to_si;
+    env_g[i] = std::abs(f.accel_max[i]) * to_g;
+  }
+  r.outputs["deck_accel_envelope"] = env;
+  r.outputs["deck_accel_envelope_g"] = env_g;
   put(r, "x_deck_accel_max", f.x_deck_accel_max);
   put(r, "phi_dyn", f.phi_dyn);
   put(r, "phi_dyn_moment", f.phi_dyn_moment);
@@ -314,6 +324,19 @@ void put_partial(CaseResult& r, const PartialResult& s) {
   }
 }
 
+// Support reactions over the passage (with the field): reaction_support0 ... reaction_support<k>
+// (supports 0..k, the `support` dimension's order), in W, against passage_s; from point-major
+// (k+1) x n samples. Nothing without them (the field not asked).
+void put_reaction_histories(CaseResult& r, const std::vector<double>& reactions, std::size_t n, int k) {
+  const std::size_t J = static_cast<std::size_t>(k) + 1;
+  if (n == 0 || reactions.size() != n * J) return;
+  for (std::size_t j = 0; j < J; ++j) {
+    std::vector<double> h(n);
+    for (std::size_t i = 0; i < n; ++i) h[i] = reactions[i * J + j];
+    r.histories["reaction_support" + std::to_string(j)] = std::move(h);
+  }
+}
+
 void put_partial_histories(CaseResult& r, const PartialResult& s, int k) {
   r.histories["s"] = s.s;
   r.histories["Yof"] = s.Yof;
@@ -328,6 +351,7 @@ void put_partial_histories(CaseResult& r, const PartialResult& s, int k) {
     r.histories["midspan_deflection_span" + std::to_string(i + 1)] =
         std::vector<double>(s.midspan_deflection.begin() + static_cast<long>(i * n),
                             s.midspan_deflection.begin() + static_cast<long>((i + 1) * n));
+  put_reaction_histories(r, s.passage_reactions, n, k);
 }
 
 // The pier model (pier.h) when pier_height is given: in the report's groups of this span.
@@ -550,6 +574,10 @@ void put_coupled_histories(CaseResult& r, const CoupledResult& s) {
   r.histories["accel_rear"] = s.accel_rear;
   r.histories["force_front"] = s.force_front;
   r.histories["force_rear"] = s.force_rear;
+  if (!s.passage_reactions.empty()) {
+    r.histories["passage_s"] = s.passage_s;
+    put_reaction_histories(r, s.passage_reactions, s.passage_s.size(), static_cast<int>(s.Ym_span.size()));
+  }
 }
 
 // The scales that turn the nondimensional response into SI, as far as the case fixes them.
@@ -1168,7 +1196,7 @@ bool field_asked(const CaseSpec& spec) {
       "moment_envelope_min", "M_sag_max", "x_sag_max", "M_hog_max", "x_hog_max", "reaction_max",
       "reaction_factor", "deflection_max", "deflection_midspan", "deck_accel_max",
       "deck_accel_midspan", "deck_accel_max_g", "deck_accel_midspan_g", "x_deck_accel_max",
-      "phi_dyn", "phi_dyn_moment"};
+      "deck_accel_envelope", "deck_accel_envelope_g", "phi_dyn", "phi_dyn_moment"};
   if (spec.outputs.empty()) return true;
   for (const std::string& name : spec.outputs)
     if (field_outputs.count(name) > 0) return true;
@@ -1251,7 +1279,12 @@ CaseResult run_case(const CaseSpec& spec) {
     const ParamSet p = complete_parameters(spec.study, spec.solver, spec.params);
     CaseResult r;
     if (spec.study == "response") r = run_response(spec, p);
-    else if (spec.study == "design") r = run_design_case(p, spec.histories);
+    else if (spec.study == "design") {
+      if (spec.params.count("modes_up_to") > 0 && spec.params.count("modes") > 0)
+        throw ParamError("modes_up_to", "give modes or modes_up_to, not both (modes_up_to sets the "
+                                        "number of modes by frequency)");
+      r = run_design_case(p, spec.histories);
+    }
     else
       throw ParamError("study", "study must be response or design, got '" + spec.study + "'");
     if (r.status == CaseStatus::Failed) return r;  // a design the family cannot reach, say

@@ -243,9 +243,10 @@ std::vector<ParamInfo> build_catalogue() {
                          "stations per span for the envelopes along the unit, supports included", 1,
                          true, 1000),
                    W::Response, 20.0),
-      entry("modes_up_to", Q::Frequency, R,
+      entry("modes_up_to", Q::Frequency, B,
             "number of modes by frequency: every mode up to max(modes_up_to, 1.5 f1, f3) (EN 1990 "
-            "A2, EN 1991-2 6.4.6.3.3: 30 Hz); needs the span (f* in Hz); not with modes",
+            "A2, EN 1991-2 6.4.6.3.3: 30 Hz); a response needs the span (f* in Hz), a design "
+            "takes f1 of the designed span (docs/design.md); not with modes",
             0, false),
       also_time(entry("headway", Q::Length, R,
                       "distance or time between successive vehicles (front to front; a time "

@@ -1216,6 +1216,16 @@ class CoupledRun {
     }
     r.force_front = pf_[0];
     r.force_rear = pr_[0];
+    if (keep_life_) {  // the reference unit's support reactions over its life
+      r.passage_s.resize(static_cast<std::size_t>(life_len_));
+      for (long n = 0; n < life_len_; ++n) r.passage_s[n] = static_cast<double>(n + life_lo_) * grid_.ds;
+      FieldSamples samples;
+      samples.alpha = life_alpha_.data();
+      samples.force = life_force_.data();
+      samples.reactions_qs = life_rqs_.data();
+      samples.n = life_len_;
+      r.passage_reactions = support_reactions(*field_, samples);
+    }
   }
 
   const CoupledProblem& p_;
