@@ -198,6 +198,44 @@ TEST(ReactionHistories, CoupledSolverSumsToThePadForcesOnTheUnit) {
   EXPECT_LT(worst, 1e-3);
 }
 
+// The two solvers' histories of the same passage: with a light vehicle (M = 1e-5) the coupled
+// solver is the partially coupled one (docs/coupled.md "Validation", LightVehicle), so its
+// reactions over the unit's life, interpolated linearly onto the partial passage grid, are the
+// partial ones (3e-5 W found on reactions up to 1 W; 1e-4 W allowed for the interpolation).
+// Their maxima are the coupled case's reaction_max (the passage governs it here).
+TEST(ReactionHistories, CoupledWithALightVehicleIsThePartialHistory) {
+  CaseSpec spec;
+  spec.histories = true;
+  spec.params = {{"k", 2.0},  {"Vc", 1.0},     {"La", 0.5}, {"Lp", 0.3},
+                 {"M", 1e-5}, {"Omega", 1.667}};
+  const CaseResult p = run_case(spec);
+  spec.solver = "coupled";
+  const CaseResult c = run_case(spec);
+  ASSERT_EQ(p.status, CaseStatus::Done) << p.error;
+  ASSERT_EQ(c.status, CaseStatus::Done) << c.error;
+  const std::vector<double>& sp = p.histories.at("passage_s");
+  const std::vector<double>& sc = c.histories.at("passage_s");
+  for (int j = 0; j <= 2; ++j) {
+    const std::string name = "reaction_support" + std::to_string(j);
+    const std::vector<double>& rp = p.histories.at(name);
+    const std::vector<double>& rc = c.histories.at(name);
+    ASSERT_EQ(rc.size(), sc.size());
+    double worst = 0;
+    long compared = 0;
+    for (std::size_t n = 0; n < sp.size(); ++n) {
+      if (sp[n] < sc.front() || sp[n] > sc.back()) continue;
+      const std::size_t i = static_cast<std::size_t>(std::upper_bound(sc.begin(), sc.end(), sp[n]) - sc.begin());
+      const std::size_t lo = std::min(std::max<std::size_t>(i, 1), sc.size() - 1) - 1;
+      const double t = (sp[n] - sc[lo]) / (sc[lo + 1] - sc[lo]);
+      worst = std::max(worst, std::abs(rc[lo] + t * (rc[lo + 1] - rc[lo]) - rp[n]));
+      ++compared;
+    }
+    EXPECT_GT(compared, 500) << name;
+    EXPECT_LT(worst, 1e-4) << name;
+    EXPECT_EQ(*std::max_element(rc.begin(), rc.end()), out(c, "reaction_max")[j]) << name;
+  }
+}
+
 // Table 4.3's design (seed: 80,000 lb, 150 mph, 100 ft, k = 3, twin I-beam, dot-tlv-1975) in SI.
 ParamSet table_4_3() {
   const double ft = 0.3048, lbf = 0.45359237 * 9.80665, mph = 0.44704;
