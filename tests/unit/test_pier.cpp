@@ -198,6 +198,29 @@ TEST(Pier, SettlementShapesAreTheReactionInfluenceLines) {
   }
 }
 
+// The spline through support motions u (pier.h SettlementShapes::spline) is the unit's
+// quasi-static shape for them, sum_j u_j chi_j (linearity; to 1e-12 against the shapes, which the
+// test above checks against StaticBeam), passes through u_q at support q, and a rigid-body motion
+// (u_q = a + b q) is carried as the straight line (no curvature).
+TEST(Pier, SplineIsTheSumOfTheSettlementShapes) {
+  for (int k : {1, 2, 3, 5}) {
+    const SettlementShapes sh(k);
+    std::vector<double> u(static_cast<std::size_t>(k + 1)), line(u.size());
+    for (int q = 0; q <= k; ++q) {
+      u[static_cast<std::size_t>(q)] = std::sin(1.3 * q + 0.4) - 0.2 * q * q;
+      line[static_cast<std::size_t>(q)] = 0.7 - 0.3 * q;
+    }
+    for (double X = 0; X <= k; X += 0.0625) {
+      double sum = 0;
+      for (int j = 0; j <= k; ++j) sum += u[static_cast<std::size_t>(j)] * sh.shape(j, X);
+      EXPECT_NEAR(sh.spline(u, X), sum, 1e-12) << k << " " << X;
+      EXPECT_NEAR(sh.spline(line, X), 0.7 - 0.3 * X, 1e-12) << k << " " << X;
+    }
+    for (int q = 0; q <= k; ++q)
+      EXPECT_NEAR(sh.spline(u, q), u[static_cast<std::size_t>(q)], 1e-13) << k << " " << q;
+  }
+}
+
 PartialProblem partial_case(int k, double Vc) {
   PartialProblem p;
   p.k = k;

@@ -65,9 +65,13 @@ class SettlementShapes {
   int spans() const { return k_; }
   double shape(int j, double x) const;                     // chi_j(x), x in [0, k] spans
   double reaction(int j, int i) const { return S_(j, i); }  // S(j, i)
+  // The natural cubic spline through (q, u[q]), q = 0..k (the unit's shape for support motions
+  // u, sum_j u_j chi_j), at x in [0, k]: its second derivatives at the supports solved from u.
+  double spline(const std::vector<double>& u, double x) const;
 
  private:
   int k_;
+  Eigen::MatrixXd inv_;  // of the spline's (k-1) x (k-1) tridiagonal system (empty for k = 1)
   Eigen::MatrixXd Z_;  // Z(c, j): chi_j'' at support c
   Eigen::MatrixXd S_;
 };

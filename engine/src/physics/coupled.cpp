@@ -15,6 +15,7 @@
 #include "guideway/integrator.h"
 #include "guideway/train.h"
 #include "guideway/numerics.h"
+#include "guideway/pier.h"
 #include "guideway/modal_field.h"
 #include "guideway/vehicle.h"
 #include "guideway/validate.h"
@@ -148,47 +149,12 @@ class CoupledSystem final : public SecondOrderSystem {
     beam_.emplace(k_);
     const ModalField field(modes, unit_stations(k_, 1));
     rmode_ = field.reaction();
-    // Z(c, j): spline second derivative at support c for a unit settlement of support j.
-    Z_ = Eigen::MatrixXd::Zero(k_ + 1, k_ + 1);
-    if (k_ > 1) {
-      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k_ - 1, k_ - 1);
-      for (int q = 0; q < k_ - 1; ++q) {
-        A(q, q) = 4.0;
-        if (q > 0) A(q, q - 1) = 1.0;
-        if (q + 1 < k_ - 1) A(q, q + 1) = 1.0;
-      }
-      const Eigen::MatrixXd inv = A.inverse();
-      for (int j = 0; j <= k_; ++j)
-        for (int c = 1; c < k_; ++c)
-          for (int d = 1; d < k_; ++d) {
-            const double second =
-                (d - 1 == j ? 1.0 : 0.0) - 2.0 * (d == j ? 1.0 : 0.0) + (d + 1 == j ? 1.0 : 0.0);
-            Z_(c, j) += inv(c - 1, d - 1) * 6.0 * second;
-          }
-    }
-    // S(j, i) = (2 / pi^4) [jump of the third derivative of chi_i at support j]; on span q the
-    // third derivative is Z(q+1) - Z(q).
-    settle_ = Eigen::MatrixXd::Zero(k_ + 1, k_ + 1);
-    const double c = 2.0 / std::pow(kPi, 4);
-    for (int j = 0; j <= k_; ++j)
-      for (int i = 0; i <= k_; ++i) {
-        const double right = j < k_ ? Z_(j + 1, i) - Z_(j, i) : 0.0;
-        const double left = j > 0 ? Z_(j, i) - Z_(j - 1, i) : 0.0;
-        settle_(j, i) = c * (right - left);
-      }
+    shapes_.emplace(k_);  // chi_j and the settlement reactions S(j, i) (pier.h)
     pier_g_.assign(pr_, -1);
     pier_active_.assign(pr_, 0);
     pier_force_.assign(pr_, 0.0);
     pier_modal_.assign(nm_, 0.0);
     for (auto& geo : geo_) geo.chi.assign(static_cast<std::size_t>(np_ * (k_ + 1)), 0.0);
-  }
-
-  // chi_j at local position x on a unit (spans), j = 0..k.
-  double chi(int j, double x) const {
-    const int q = std::clamp(static_cast<int>(std::floor(x)), 0, k_ - 1);
-    const double t = x - q, s1 = 1.0 - t;
-    const double hat = (j == q ? s1 : 0.0) + (j == q + 1 ? t : 0.0);
-    return hat + ((s1 * s1 * s1 - s1) * Z_(q, j) + (t * t * t - t) * Z_(q + 1, j)) / 6.0;
   }
 
   int pier_ring() const { return feedback_ ? pr_ : 0; }
@@ -426,7 +392,7 @@ class CoupledSystem final : public SecondOrderSystem {
       }
       for (int j = 0; j <= k_; ++j) {
         for (int i = 0; i <= k_; ++i)
-          R[j] += settle_(j, i) * q[pier_offset(static_cast<int>((u * k_ + i) % pr_))];
+          R[j] += shapes_->reaction(j, i) * q[pier_offset(static_cast<int>((u * k_ + i) % pr_))];
         pier_force_[(u * k_ + j) % pr_] += R[j];
       }
     }
@@ -469,7 +435,7 @@ class CoupledSystem final : public SecondOrderSystem {
           std::copy(mid.shape().begin(), mid.shape().end(), &g.phi[pad * nm_]);
           if (feedback_)
             for (int j = 0; j <= k_; ++j)
-              g.chi[pad * (k_ + 1) + j] = chi(j, mid.position(n) - static_cast<double>(u * k_));
+              g.chi[pad * (k_ + 1) + j] = shapes_->shape(j, mid.position(n) - static_cast<double>(u * k_));
         }
         if (!pads_) {
           std::copy(mid.shape().begin(), mid.shape().end(), psi);
@@ -511,7 +477,8 @@ class CoupledSystem final : public SecondOrderSystem {
   int pr_ = 0;
   PierGroups pier_;
   std::optional<StaticBeam> beam_;
-  Eigen::MatrixXd rmode_, Z_, settle_;
+  std::optional<SettlementShapes> shapes_;
+  Eigen::MatrixXd rmode_;
   std::vector<long> pier_g_;
   std::vector<char> pier_active_;
   std::vector<double> pier_force_, pier_modal_, reaction_ = std::vector<double>(64, 0.0);
@@ -1145,16 +1112,7 @@ class CoupledRun {
     const long N = grid_.N;
     std::vector<double> dy[2] = {std::vector<double>(N), std::vector<double>(N)};
     std::vector<double> u(k_ + 1);
-    Eigen::MatrixXd inv;  // of the spline's (k-1) x (k-1) tridiagonal system
-    if (k_ > 1) {
-      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k_ - 1, k_ - 1);
-      for (int q = 0; q < k_ - 1; ++q) {
-        A(q, q) = 4.0;
-        if (q > 0) A(q, q - 1) = 1.0;
-        if (q + 1 < k_ - 1) A(q, q + 1) = 1.0;
-      }
-      inv = A.inverse();
-    }
+    const SettlementShapes shapes(k_);
     for (long j = 0; j < N; ++j)
       for (int pad = 0; pad < 2; ++pad) {
         const double X = static_cast<double>(j) * grid_.ds - (pad == 0 ? 0.0 : train_[0].La);
@@ -1165,7 +1123,7 @@ class CoupledRun {
         };
         for (int q = 0; q < k_; ++q) u[q] = at(U[q], n);
         u[k_] = at(U[0], n - N);  // support k is the next unit's joint pier, N steps later
-        dy[pad][j] = natural_spline(u, inv, X - static_cast<double>(unit * k_));
+        dy[pad][j] = shapes.spline(u, X - static_cast<double>(unit * k_));
       }
     const Series sf = fourier(dy[0], H_, cs_, sn_), sr = fourier(dy[1], H_, cs_, sn_);
     double change = 0, scale = 0;
@@ -1185,20 +1143,6 @@ class CoupledRun {
       }
     }
     return scale > 0 ? change / scale : 0.0;
-  }
-
-  // Natural cubic spline through (q, u_q), q = 0..k (zero curvature at both ends), at x in [0, k]:
-  // its second derivatives solve z_{q-1} + 4 z_q + z_{q+1} = 6 (u_{q-1} - 2 u_q + u_{q+1}).
-  double natural_spline(const std::vector<double>& u, const Eigen::MatrixXd& inv, double x) const {
-    const int q = std::clamp(static_cast<int>(std::floor(x)), 0, k_ - 1);
-    auto z = [&](int at) {
-      if (at <= 0 || at >= k_) return 0.0;
-      double v = 0;
-      for (int c = 1; c < k_; ++c) v += inv(at - 1, c - 1) * 6.0 * (u[c - 1] - 2.0 * u[c] + u[c + 1]);
-      return v;
-    };
-    const double t = x - q, s1 = 1.0 - t;
-    return s1 * u[q] + t * u[q + 1] + ((s1 * s1 * s1 - s1) * z(q) + (t * t * t - t) * z(q + 1)) / 6.0;
   }
 
   void collect_histories(CoupledResult& r) const {

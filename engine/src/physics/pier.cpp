@@ -71,7 +71,8 @@ SettlementShapes::SettlementShapes(int k) : k_(k) {
       if (q > 0) A(q, q - 1) = 1.0;
       if (q + 1 < k - 1) A(q, q + 1) = 1.0;
     }
-    const Eigen::MatrixXd inv = A.inverse();
+    inv_ = A.inverse();
+    const Eigen::MatrixXd& inv = inv_;
     for (int j = 0; j <= k; ++j)
       for (int c = 1; c < k; ++c)
         for (int d = 1; d < k; ++d) {
@@ -96,6 +97,19 @@ double SettlementShapes::shape(int j, double x) const {
   const double t = x - q, s1 = 1.0 - t;
   const double hat = (j == q ? s1 : 0.0) + (j == q + 1 ? t : 0.0);
   return hat + ((s1 * s1 * s1 - s1) * Z_(q, j) + (t * t * t - t) * Z_(q + 1, j)) / 6.0;
+}
+
+double SettlementShapes::spline(const std::vector<double>& u, double x) const {
+  const int q = std::clamp(static_cast<int>(std::floor(x)), 0, k_ - 1);
+  // z_{c-1} + 4 z_c + z_{c+1} = 6 (u_{c-1} - 2 u_c + u_{c+1}), z_0 = z_k = 0.
+  auto z = [&](int at) {
+    if (at <= 0 || at >= k_) return 0.0;
+    double v = 0;
+    for (int c = 1; c < k_; ++c) v += inv_(at - 1, c - 1) * 6.0 * (u[c - 1] - 2.0 * u[c] + u[c + 1]);
+    return v;
+  };
+  const double t = x - q, s1 = 1.0 - t;
+  return s1 * u[q] + t * u[q + 1] + ((s1 * s1 * s1 - s1) * z(q) + (t * t * t - t) * z(q + 1)) / 6.0;
 }
 
 namespace {
