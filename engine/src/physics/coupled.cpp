@@ -505,20 +505,18 @@ double fastest_rate(const BeamModes& modes, const CoupledProblem& p) {
   return rate;
 }
 
-struct Series {
-  double mean = 0;
-  std::vector<double> a, b;
-};
-
-// Fourier series over one period of N equally spaced samples: y = mean + sum a_i cos + b_i sin.
-Series fourier(const std::vector<double>& y, int H, const std::vector<double>& cs,
-               const std::vector<double>& sn) {
+// Fourier series over one period of N equally spaced samples, y = a0 + sum a_i cos + b_i sin
+// (numerics.h FourierSeries), from the run's tables cs, sn of cos, sin (2 pi j / N): the angle of
+// sample j in harmonic i is looked up exactly (index i j mod N), where fourier_analysis turns a
+// phasor; the two differ in the last bits, and the coupled outputs are those of this one.
+FourierSeries fourier(const std::vector<double>& y, int H, const std::vector<double>& cs,
+                      const std::vector<double>& sn) {
   const long N = static_cast<long>(y.size());
-  Series r;
+  FourierSeries r;
   r.a.assign(H, 0.0);
   r.b.assign(H, 0.0);
-  for (long j = 0; j < N; ++j) r.mean += y[j];
-  r.mean /= static_cast<double>(N);
+  for (long j = 0; j < N; ++j) r.a0 += y[j];
+  r.a0 /= static_cast<double>(N);
   for (int i = 1; i <= H; ++i) {
     double a = 0, b = 0;
     long idx = 0;
@@ -899,10 +897,10 @@ class CoupledRun {
       car.Yof_max = std::max(car.Yof_max, -yof_[c][j]);
       car.Yor_max = std::max(car.Yor_max, -yor_[c][j]);
     }
-    Series sf = fourier(yof_[c], H_, cs_, sn_), sr = fourier(yor_[c], H_, cs_, sn_);
+    FourierSeries sf = fourier(yof_[c], H_, cs_, sn_), sr = fourier(yor_[c], H_, cs_, sn_);
     const double offset = train_[c].offset;
     if (offset != 0)
-      for (Series* series : {&sf, &sr})
+      for (FourierSeries* series : {&sf, &sr})
         for (int i = 0; i < H_; ++i) {
           const double phase = 2.0 * kPi * (i + 1) * offset / k_;
           const double cp = std::cos(phase), sp = std::sin(phase);
@@ -910,8 +908,8 @@ class CoupledRun {
           series->a[i] = a * cp + b * sp;
           series->b[i] = b * cp - a * sp;
         }
-    car.af0 = sf.mean;
-    car.ar0 = sr.mean;
+    car.af0 = sf.a0;
+    car.ar0 = sr.a0;
     car.af = sf.a;
     car.bf = sf.b;
     car.ar = sr.a;
@@ -973,7 +971,7 @@ class CoupledRun {
       CarCoupledResult& car = r.cars[c];
       const double Om = train_[c].Omega;
       const double to_v = Om * Om, to_g = 2.0 * *p_.M;
-      const Series qf = fourier(acf_[c], H_, cs_, sn_), qr = fourier(acr_[c], H_, cs_, sn_);
+      const FourierSeries qf = fourier(acf_[c], H_, cs_, sn_), qr = fourier(acr_[c], H_, cs_, sn_);
       car.freq_ratio.resize(H_);
       car.rms_front.resize(H_);
       car.rms_rear.resize(H_);
@@ -1125,7 +1123,7 @@ class CoupledRun {
         u[k_] = at(U[0], n - N);  // support k is the next unit's joint pier, N steps later
         dy[pad][j] = shapes.spline(u, X - static_cast<double>(unit * k_));
       }
-    const Series sf = fourier(dy[0], H_, cs_, sn_), sr = fourier(dy[1], H_, cs_, sn_);
+    const FourierSeries sf = fourier(dy[0], H_, cs_, sn_), sr = fourier(dy[1], H_, cs_, sn_);
     double change = 0, scale = 0;
     for (int i = 0; i < H_; ++i) {
       const double w = (i + 1) * p_.Vc * train_[0].Omega / k_;
