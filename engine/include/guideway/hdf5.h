@@ -125,6 +125,13 @@ class Node {
   Node create_dataset(const std::string& name, const std::vector<std::size_t>& dims,
                       hid_t type, std::size_t element_size) const;
   void write_all(hid_t type, const void* data, const char* what) const;
+  // The numeric datasets (float64, int64, uint8): written with their digest; read as stored.
+  template <class T>
+  Node write_numbers(const std::string& name, const std::vector<std::size_t>& dims,
+                     const std::vector<T>& data, hid_t file_type, hid_t memory_type,
+                     const char* what) const;
+  template <class T>
+  std::vector<T> read_numbers(hid_t memory_type, const char* what) const;
   void check_digest(const std::string& digest) const;
   std::string child_path(const std::string& name) const;
 

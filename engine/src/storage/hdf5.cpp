@@ -303,31 +303,30 @@ void Node::check_digest(const std::string& digest) const {
     fail("damaged data: the values do not match their SHA-256 (guideway_sha256)");
 }
 
-Node Node::write_doubles(const std::string& name, const std::vector<std::size_t>& dims,
-                         const std::vector<double>& data) const {
+template <class T>
+Node Node::write_numbers(const std::string& name, const std::vector<std::size_t>& dims,
+                         const std::vector<T>& data, hid_t file_type, hid_t memory_type,
+                         const char* what) const {
   if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
-  Node d = create_dataset(name, dims, H5T_IEEE_F64LE, 8);
-  if (!data.empty()) d.write_all(H5T_NATIVE_DOUBLE, data.data(), "float64 data");
+  Node d = create_dataset(name, dims, file_type, sizeof(T));
+  if (!data.empty()) d.write_all(memory_type, data.data(), what);
   d.set_attr(kDigestAttribute, digest_of(data));
   return d;
+}
+
+Node Node::write_doubles(const std::string& name, const std::vector<std::size_t>& dims,
+                         const std::vector<double>& data) const {
+  return write_numbers(name, dims, data, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, "float64 data");
 }
 
 Node Node::write_int64(const std::string& name, const std::vector<std::size_t>& dims,
                        const std::vector<std::int64_t>& data) const {
-  if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
-  Node d = create_dataset(name, dims, H5T_STD_I64LE, 8);
-  if (!data.empty()) d.write_all(H5T_NATIVE_INT64, data.data(), "int64 data");
-  d.set_attr(kDigestAttribute, digest_of(data));
-  return d;
+  return write_numbers(name, dims, data, H5T_STD_I64LE, H5T_NATIVE_INT64, "int64 data");
 }
 
 Node Node::write_uint8(const std::string& name, const std::vector<std::size_t>& dims,
                        const std::vector<std::uint8_t>& data) const {
-  if (data.size() != element_count(dims)) fail("internal: size mismatch writing '" + name + "'");
-  Node d = create_dataset(name, dims, H5T_STD_U8LE, 1);
-  if (!data.empty()) d.write_all(H5T_NATIVE_UINT8, data.data(), "uint8 data");
-  d.set_attr(kDigestAttribute, digest_of(data));
-  return d;
+  return write_numbers(name, dims, data, H5T_STD_U8LE, H5T_NATIVE_UINT8, "uint8 data");
 }
 
 Node Node::write_strings(const std::string& name, const std::vector<std::size_t>& dims,
@@ -373,10 +372,16 @@ namespace {
 std::size_t npoints(const Node& d) { return element_count(d.shape()); }
 }  // namespace
 
+template <class T>
+std::vector<T> Node::read_numbers(hid_t memory_type, const char* what) const {
+  std::vector<T> out(npoints(*this));
+  if (!out.empty() && H5Dread(id(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    fail(std::string("cannot read ") + what);
+  return out;
+}
+
 std::vector<double> Node::read_doubles() const {
-  std::vector<double> out(npoints(*this));
-  if (!out.empty() && H5Dread(id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    fail("cannot read float64 data");
+  std::vector<double> out = read_numbers<double>(H5T_NATIVE_DOUBLE, "float64 data");
   if (has_attr(kDigestAttribute)) {
     // The digest covers the values as written (float64, or int64 for integer datasets).
     if (element_kind() == ElementKind::Float64) {
@@ -389,17 +394,13 @@ std::vector<double> Node::read_doubles() const {
 }
 
 std::vector<std::int64_t> Node::read_int64() const {
-  std::vector<std::int64_t> out(npoints(*this));
-  if (!out.empty() && H5Dread(id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    fail("cannot read integer data");
+  std::vector<std::int64_t> out = read_numbers<std::int64_t>(H5T_NATIVE_INT64, "integer data");
   check_digest(digest_of(out));
   return out;
 }
 
 std::vector<std::uint8_t> Node::read_uint8() const {
-  std::vector<std::uint8_t> out(npoints(*this));
-  if (!out.empty() && H5Dread(id(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    fail("cannot read uint8 data");
+  std::vector<std::uint8_t> out = read_numbers<std::uint8_t>(H5T_NATIVE_UINT8, "uint8 data");
   check_digest(digest_of(out));
   return out;
 }
