@@ -161,6 +161,30 @@ std::string csv_field(const std::string& s) {
   return out;
 }
 
+// A coordinate's column head: its name, with its unit in parentheses when it has one.
+std::string coordinate_head(const CubeCoordinate& c, bool us) {
+  const std::string u = c.text ? "" : coordinate_parts(c, 0, us).second;
+  return u.empty() || u == "1" ? c.name : c.name + " (" + u + ")";
+}
+
+// One table row: comma-separated with CSV quoting, or a Markdown row "| a | b |".
+void write_row(std::ostream& out, const std::vector<std::string>& fields, bool csv) {
+  if (csv) {
+    for (std::size_t i = 0; i < fields.size(); ++i) out << (i ? "," : "") << csv_field(fields[i]);
+  } else {
+    out << "|";
+    for (const auto& x : fields) out << " " << x << " |";
+  }
+  out << "\n";
+}
+
+// The Markdown rule under the head row: the first `left` columns left-aligned, the rest right.
+void write_rule(std::ostream& out, std::size_t columns, std::size_t left) {
+  out << "|";
+  for (std::size_t i = 0; i < columns; ++i) out << (i < left ? "---|" : "---:|");
+  out << "\n";
+}
+
 // Index of every dimension of a cell (C order).
 std::vector<std::size_t> cell_index(const Cube& cube, std::size_t cell) {
   const std::vector<std::size_t> shape = cube.shape();
@@ -252,24 +276,14 @@ std::string render_comfort_check(const Cube& cube, const TableOptions& o) {
   const std::size_t H = cube.harmonic;
   std::vector<std::string> heads;
   for (const auto& d : cube.dims)
-    for (const auto& c : d.coords) {
-      const std::string u = c.text ? "" : coordinate_parts(c, 0, us).second;
-      heads.push_back(u.empty() || u == "1" ? c.name : c.name + " (" + u + ")");
-    }
+    for (const auto& c : d.coords) heads.push_back(coordinate_head(c, us));
   for (const char* h : {"limiting harmonic", "f (Hz)", "rms (g)", "limit (g)", "rms/limit", "verdict"})
     heads.push_back(h);
   const bool csv = o.format == "csv";
   std::ostringstream out;
-  if (csv) {
-    for (std::size_t i = 0; i < heads.size(); ++i) out << (i ? "," : "") << csv_field(heads[i]);
-    out << "\n";
-  } else {
-    out << "Comfort check\n\n|";
-    for (const auto& h : heads) out << " " << h << " |";
-    out << "\n|";
-    for (std::size_t i = 0; i < heads.size(); ++i) out << (i + 6 < heads.size() ? "---|" : "---:|");
-    out << "\n";
-  }
+  if (!csv) out << "Comfort check\n\n";
+  write_row(out, heads, csv);
+  if (!csv) write_rule(out, heads.size(), heads.size() - 6);  // the six check columns right
   std::size_t passes = 0, fails = 0, not_done = 0;
   for (std::size_t cell = 0; cell < cube.cells(); ++cell) {
     const std::vector<std::size_t> index = cell_index(cube, cell);
@@ -305,14 +319,7 @@ std::string render_comfort_check(const Cube& cube, const TableOptions& o) {
       f.push_back(format_number(r, Display::Fixed3, csv));
       f.push_back(pass ? "ok" : "exceeds");
     }
-    if (csv) {
-      for (std::size_t i = 0; i < f.size(); ++i) out << (i ? "," : "") << csv_field(f[i]);
-      out << "\n";
-    } else {
-      out << "|";
-      for (const auto& x : f) out << " " << x << " |";
-      out << "\n";
-    }
+    write_row(out, f, csv);
   }
   if (!csv)
     out << "\n" << passes << " ok, " << fails << " exceeding the comfort limit"
@@ -369,10 +376,7 @@ std::string render_train_envelope(const Cube& cube, const TableOptions& o, std::
   std::vector<std::string> heads;
   for (std::size_t d = 0; d < cube.dims.size(); ++d)
     if (d != speed_dim)
-      for (const auto& c : cube.dims[d].coords) {
-        const std::string u = c.text ? "" : coordinate_parts(c, 0, us).second;
-        heads.push_back(u.empty() || u == "1" ? c.name : c.name + " (" + u + ")");
-      }
+      for (const auto& c : cube.dims[d].coords) heads.push_back(coordinate_head(c, us));
   const std::size_t n_coords = heads.size();
   if (accel) {
     heads.push_back(std::string("max deck accel (") + accel_unit + ")");
@@ -398,19 +402,13 @@ std::string render_train_envelope(const Cube& cube, const TableOptions& o, std::
   }
 
   std::ostringstream out;
-  if (csv) {
-    for (std::size_t i = 0; i < heads.size(); ++i) out << (i ? "," : "") << csv_field(heads[i]);
-    out << "\n";
-  } else {
+  if (!csv)
     out << "Train envelope over " << speed.name << " "
         << format_number(speed.numbers.front() * speed_scale, Display::General, false) << "-"
         << format_number(speed.numbers.back() * speed_scale, Display::General, false) << " "
-        << speed_unit << "\n\n|";
-    for (const auto& h : heads) out << " " << h << " |";
-    out << "\n|";
-    for (std::size_t i = 0; i < heads.size(); ++i) out << (i < n_coords ? "---|" : "---:|");
-    out << "\n";
-  }
+        << speed_unit << "\n\n";
+  write_row(out, heads, csv);
+  if (!csv) write_rule(out, heads.size(), n_coords);
   std::size_t trains_ok = 0, trains_exceeding = 0;
   for (const auto& key : order) {
     const std::vector<std::size_t>& cells = groups[key];
@@ -467,14 +465,7 @@ std::string render_train_envelope(const Cube& cube, const TableOptions& o, std::
       if (judged > 0) (exceed == 0 ? trains_ok : trains_exceeding)++;
       f.push_back(verdict);
     }
-    if (csv) {
-      for (std::size_t i = 0; i < f.size(); ++i) out << (i ? "," : "") << csv_field(f[i]);
-      out << "\n";
-    } else {
-      out << "|";
-      for (const auto& x : f) out << " " << x << " |";
-      out << "\n";
-    }
+    write_row(out, f, csv);
   }
   if (!csv && ok && trains_ok + trains_exceeding > 0)
     out << "\n" << trains_ok << " within the deck acceleration limit, " << trains_exceeding
