@@ -257,6 +257,29 @@ int create_temporary(const std::filesystem::path& tmp) {
   return fd;
 }
 
+// The temporary for an atomic write of `path` (OUT.h5.journal.tmp-PID).
+std::filesystem::path temporary_path(const std::filesystem::path& path) {
+  return std::filesystem::path(path.string() + ".tmp-" + std::to_string(::getpid()));
+}
+
+// Writes the temporary for `path`: created (create_temporary), filled by fill(fd, tmp), synced
+// and closed; removed again when any of it fails. Returns its path, for the caller's rename.
+template <class Fill>
+std::filesystem::path write_temporary(const std::filesystem::path& path, Fill&& fill) {
+  const auto tmp = temporary_path(path);
+  const int fd = create_temporary(tmp);
+  try {
+    fill(fd, tmp);
+    if (::fsync(fd) != 0) throw IoError(tmp.string() + ": cannot sync the journal: " + errno_text());
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  ::close(fd);
+  return tmp;
+}
+
 int open_journal_file(const std::filesystem::path& path, int flags) {
   const int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0) {
@@ -275,10 +298,8 @@ int open_journal_file(const std::filesystem::path& path, int flags) {
 
 void Journal::rewrite(const JournalHeader& header, bool keep_damaged) {
   // Atomically: temporary file, fsync, rename. Only the valid records are copied, byte for byte.
-  const auto tmp = std::filesystem::path(path_.string() + ".tmp-" + std::to_string(::getpid()));
-  const int fd = create_temporary(tmp);
-  try {
-    write_fully(fd, encode_header(header), tmp);
+  const auto tmp = write_temporary(path_, [&](int fd, const std::filesystem::path& tmp_path) {
+    write_fully(fd, encode_header(header), tmp_path);
     std::string chunk;
     for (const auto& [from, to] : valid_spans()) {
       for (std::uint64_t at = from; at < to;) {
@@ -286,17 +307,11 @@ void Journal::rewrite(const JournalHeader& header, bool keep_damaged) {
         chunk.resize(n);
         if (!read_fully(fd_, chunk.data(), n, at))
           throw IoError(path_.string() + ": cannot read the journal: " + errno_text());
-        write_fully(fd, chunk, tmp);
+        write_fully(fd, chunk, tmp_path);
         at += n;
       }
     }
-    if (::fsync(fd) != 0) throw IoError(tmp.string() + ": cannot sync the journal: " + errno_text());
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  ::close(fd);
+  });
   if (keep_damaged) {
     // The damaged original stays beside it for inspection (OUT.h5.journal.damaged).
     const std::string damaged = path_.string() + ".damaged";
@@ -336,7 +351,7 @@ std::unique_ptr<Journal> Journal::open_for_append(const std::filesystem::path& p
   const bool exists = ::lstat(path.c_str(), &st) == 0;
   if (!exists || (S_ISREG(st.st_mode) && st.st_size == 0)) {
     // Create atomically: header into a temporary file, fsync, rename.
-    const auto tmp = std::filesystem::path(path.string() + ".tmp-" + std::to_string(::getpid()));
+    const auto tmp = temporary_path(path);
     const int fd = create_temporary(tmp);
     try {
       write_fully(fd, encode_header(expected), tmp);
@@ -655,17 +670,9 @@ void Journal::for_each_encoded(std::string_view records, const std::string& labe
 void Journal::create_from_records(const std::filesystem::path& path, const JournalHeader& header,
                                   std::string_view records) {
   for_each_encoded(records, path.string(), [](std::string_view, std::string_view) {});
-  const auto tmp = std::filesystem::path(path.string() + ".tmp-" + std::to_string(::getpid()));
-  const int fd = create_temporary(tmp);
-  try {
-    write_fully(fd, encode_header(header) + std::string(records), tmp);
-    if (::fsync(fd) != 0) throw IoError(tmp.string() + ": cannot sync the journal: " + errno_text());
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  ::close(fd);
+  const auto tmp = write_temporary(path, [&](int fd, const std::filesystem::path& tmp_path) {
+    write_fully(fd, encode_header(header) + std::string(records), tmp_path);
+  });
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     ::unlink(tmp.c_str());
     throw IoError(path.string() + ": cannot create the journal: " + errno_text());
