@@ -924,6 +924,23 @@ JobEstimate estimate_job(const Job& job) {
   return e;
 }
 
+namespace {
+// Runs a yaml-cpp step; its errors become the job's diagnostic (malformed text, or a document the
+// library cannot read), thrown as a JobError.
+template <class Step>
+void with_yaml_errors(Reader& r, Step&& step) {
+  try {
+    step();
+  } catch (const YAML::ParserException& e) {
+    r.add(e.mark, "", "malformed YAML: " + e.msg);
+    throw JobError(std::move(r.diags));
+  } catch (const YAML::Exception& e) {
+    r.add(e.mark, "", "cannot read YAML: " + e.msg);
+    throw JobError(std::move(r.diags));
+  }
+}
+}  // namespace
+
 Job parse_job(const std::string& yaml_text, const std::string& file_label, const JobLimits& limits,
               BareNumbers bare) {
   Reader r{file_label, {}, {}, {}, {}};
@@ -947,9 +964,11 @@ Job parse_job(const std::string& yaml_text, const std::string& file_label, const
     std::istringstream in(yaml_text);
     ExpansionCounter counter(kMaxYamlNodes);
     try {
-      YAML::Parser parser(in);
-      while (parser.HandleNextDocument(counter)) {
-      }
+      with_yaml_errors(r, [&] {
+        YAML::Parser parser(in);
+        while (parser.HandleNextDocument(counter)) {
+        }
+      });
     } catch (const ExpansionCounter::TooLarge&) {
       r.add(YAML::Mark(), "",
             "the YAML would expand to more than " + std::to_string(kMaxYamlNodes) +
@@ -964,24 +983,10 @@ Job parse_job(const std::string& yaml_text, const std::string& file_label, const
       r.add(e.mark, "", "a second YAML document: a job file holds one document (remove the --- "
                         "line and what follows, or split the file)");
       throw JobError(std::move(r.diags));
-    } catch (const YAML::ParserException& e) {
-      r.add(e.mark, "", "malformed YAML: " + e.msg);
-      throw JobError(std::move(r.diags));
-    } catch (const YAML::Exception& e) {
-      r.add(e.mark, "", "cannot read YAML: " + e.msg);
-      throw JobError(std::move(r.diags));
     }
   }
   YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    r.add(e.mark, "", "malformed YAML: " + e.msg);
-    throw JobError(std::move(r.diags));
-  } catch (const YAML::Exception& e) {
-    r.add(e.mark, "", "cannot read YAML: " + e.msg);
-    throw JobError(std::move(r.diags));
-  }
+  with_yaml_errors(r, [&] { root = YAML::Load(yaml_text); });
   if (!root.IsMap()) {
     r.add(root.IsNull() ? YAML::Mark() : root.Mark(), "",
           root.IsNull() ? "empty job file: expected guideway: 1, name, study, fixed, sweep ..."
