@@ -11,19 +11,13 @@
 #include "guideway/constant_force.h"
 #include "guideway/coupled.h"
 #include "guideway/partial_error.h"
+#include "../tests/unit/coupled_reference.h"  // the Table 2.2 system
 
 namespace {
 
 guideway::CoupledProblem problem(int k, int modes, double Vc) {
-  guideway::CoupledProblem p;
-  p.k = k;
+  guideway::CoupledProblem p = guideway::testing::table_2_2(k, Vc);
   p.modes = modes;
-  p.Vc = Vc;
-  p.La = 0.5;
-  p.Lp = 0.3;
-  p.Omega = 2.2;
-  p.M = 0.15;
-  p.vehicle = {10.0, 0.0, 1.0, 0.25};
   return p;
 }
 

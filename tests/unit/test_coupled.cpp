@@ -8,25 +8,14 @@
 #include <complex>
 #include <numbers>
 
+#include "coupled_reference.h"
 #include "guideway/constant_force.h"
 #include "guideway/vehicle.h"
 
 namespace guideway {
 namespace {
 
-// The Table 2.2 system (seed Table 2.2 caption): M = 0.15, Omega = 2.2, La = 0.5, Lp = 0.3,
-// K = 10, Mu = 0, Iv = 1, xi_v = 0.25, xi_m = 0.
-CoupledProblem table_2_2(int k, double Vc) {
-  CoupledProblem p;
-  p.k = k;
-  p.Vc = Vc;
-  p.La = 0.5;
-  p.Lp = 0.3;
-  p.Omega = 2.2;
-  p.M = 0.15;
-  p.vehicle = {10.0, 0.0, 1.0, 0.25};
-  return p;
-}
+using testing::table_2_2;  // the Table 2.2 system (coupled_reference.h)
 
 PartialProblem partial_of(const CoupledProblem& c) {
   PartialProblem p;

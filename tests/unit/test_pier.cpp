@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "coupled_reference.h"
 #include "guideway/coupled.h"
 
 namespace guideway {
@@ -135,14 +136,7 @@ TEST(Pier, FeedbackAddsTheChordOfThePierCompressionsUnderTheLoad) {
 // difference is second order in the pier-motion ratio, ~1 % here), and the body rms changes by
 // about the one-way first-order estimate.
 TEST(Pier, FeedbackOfStiffPiersMatchesTheOneWayEstimate) {
-  CoupledProblem c;
-  c.k = 3;
-  c.Vc = 1.0;
-  c.La = 0.5;
-  c.Lp = 0.3;
-  c.Omega = 2.2;
-  c.M = 0.15;
-  c.vehicle = {10.0, 0.0, 1.0, 0.25};
+  CoupledProblem c = testing::table_2_2(3, 1.0);
   c.xi_m = 0.02;
   c.piers = PierGroups{400.0, 0.05, 0.015};
   const CoupledResult rigid = solve_coupled(c);
