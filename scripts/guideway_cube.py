@@ -1,5 +1,6 @@
-"""Alias of the package's cube reader, guideway.cube (python/guideway/cube.py), for code that
-still says ``import guideway_cube`` (docs, older notebooks). The scripts import guideway.cube."""
+"""Alias of the package's cube reader, guideway.cube (python/guideway/cube.py): the scripts here
+(and docs, older notebooks) say ``import guideway_cube as gc``; this finds the package (PYTHONPATH,
+an installed guideway, else the source tree's python/) in one place."""
 
 import os
 import sys

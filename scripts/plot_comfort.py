@@ -28,24 +28,14 @@ from typing import Optional, Sequence
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-# The package's cube reader: the source tree's python/ (no compiled extension needed), after
-# PYTHONPATH and an installed guideway.
-_PKG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python")
-if os.path.isdir(os.path.join(_PKG, "guideway")) and _PKG not in sys.path:
-    sys.path.append(_PKG)
-from guideway import cube as gc  # noqa: E402
+import guideway_cube as gc  # noqa: E402
 
 ENDS = {"front": ("rms_front", "o", "-"), "rear": ("rms_rear", "s", "--")}
 MAX_LEGEND_CASES = 8  # more cases: a colormap and a colour bar instead of one legend entry each
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="plot_comfort.py",
-        description=__doc__.split("\n\n")[0],
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=__doc__.split("\n\n", 1)[1],
-    )
+    p = gc.script_parser("plot_comfort.py", __doc__)
     p.add_argument("cube", help="response cube with rms_front, rms_rear and freq_ratio")
     p.add_argument("--speeds", help="dimension giving one set of points per value (default speed, else Vc)")
     p.add_argument("--select", action="append", default=[], metavar="NAME=VALUE",

@@ -31,12 +31,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-# The package's cube reader: the source tree's python/ (no compiled extension needed), after
-# PYTHONPATH and an installed guideway.
-_PKG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python")
-if os.path.isdir(os.path.join(_PKG, "guideway")) and _PKG not in sys.path:
-    sys.path.append(_PKG)
-from guideway import cube as gc  # noqa: E402
+import guideway_cube as gc  # noqa: E402
 
 KINDS = {
     # kind: (front history, rear history, y label)
@@ -48,12 +43,7 @@ MAX_CASES = 6
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="plot_histories.py",
-        description=__doc__.split("\n\n")[0],
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=__doc__.split("\n\n", 1)[1],
-    )
+    p = gc.script_parser("plot_histories.py", __doc__)
     p.add_argument("cube", help="result cube with /histories")
     p.add_argument("--compare", metavar="CUBE2", help="second cube drawn dashed (e.g. the coupled solver)")
     p.add_argument("--kind", default="",

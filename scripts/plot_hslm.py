@@ -32,12 +32,7 @@ MAX_LEGEND = 12
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="plot_hslm.py",
-        description=__doc__.split("\n\n")[0],
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=__doc__.split("\n\n", 1)[1],
-    )
+    p = gc.script_parser("plot_hslm.py", __doc__)
     p.add_argument("cube", help="response cube swept over train and speed")
     p.add_argument("--value", default="deck_accel_max",
                    help="output to draw (default deck_accel_max; deflection_max, phi_dyn, ...)")

@@ -21,24 +21,14 @@ from typing import Optional, Sequence
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-# The package's cube reader: the source tree's python/ (no compiled extension needed), after
-# PYTHONPATH and an installed guideway.
-_PKG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python")
-if os.path.isdir(os.path.join(_PKG, "guideway")) and _PKG not in sys.path:
-    sys.path.append(_PKG)
-from guideway import cube as gc  # noqa: E402
+import guideway_cube as gc  # noqa: E402
 
 STYLES = ["-", "--", ":", "-."]
 MARKERS = ["o", "s", "^", "D", "v", "P"]
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="plot_material.py",
-        description=__doc__.split("\n\n")[0],
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=__doc__.split("\n\n", 1)[1],
-    )
+    p = gc.script_parser("plot_material.py", __doc__)
     p.add_argument("cube", help="design cube (study: design)")
     p.add_argument("--y", default="concrete_per_length", help="design output (default concrete_per_length)")
     p.add_argument("--x", default="span_length", help="swept parameter on the x axis (default span_length)")

@@ -19,24 +19,14 @@ import sys
 from typing import Optional, Sequence
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-# The package's cube reader: the source tree's python/ (no compiled extension needed), after
-# PYTHONPATH and an installed guideway.
-_PKG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python")
-if os.path.isdir(os.path.join(_PKG, "guideway")) and _PKG not in sys.path:
-    sys.path.append(_PKG)
-from guideway import cube as gc  # noqa: E402
+import guideway_cube as gc  # noqa: E402
 
 QUASI_STATIC_VC = 0.5  # seed 3.2: Ym ~ static value for Vc < 0.5 (point force)
 RESONANCE_VC = 2.0  # seed 3.2: first-mode resonance of the span crossing
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="plot_response.py",
-        description=__doc__.split("\n\n")[0] + " Reads any response (or design) cube.",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=__doc__.split("\n\n", 1)[1],
-    )
+    p = gc.script_parser("plot_response.py", __doc__, description=__doc__.split("\n\n")[0] + " Reads any response (or design) cube.")
     p.add_argument("cube", help="result cube (.h5) written by `guideway run`")
     p.add_argument("--y", default="Ym", help="output to plot (default Ym)")
     p.add_argument("--x", help="swept parameter on the x axis (default Vc, else the first swept dimension)")

@@ -29,12 +29,7 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-# The package's cube reader: the source tree's python/ (no compiled extension needed), after
-# PYTHONPATH and an installed guideway.
-_PKG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python")
-if os.path.isdir(os.path.join(_PKG, "guideway")) and _PKG not in sys.path:
-    sys.path.append(_PKG)
-from guideway import cube as gc  # noqa: E402
+import guideway_cube as gc  # noqa: E402
 import plot_comfort  # noqa: E402
 import plot_histories  # noqa: E402
 import plot_material  # noqa: E402
@@ -70,12 +65,7 @@ US_OVERRIDES = {"m": ("ft", gc.FT), "m^2": ("in^2", gc.INCH**2), "N m^2": ("lb i
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="report.py",
-        description=__doc__.split("\n\n")[0],
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=__doc__.split("\n\n", 1)[1],
-    )
+    p = gc.script_parser("report.py", __doc__)
     p.add_argument("cube", help="result cube (.h5)")
     p.add_argument("-o", "--out", required=True, metavar="DIR", help="folder to write index.html and figures into")
     p.add_argument("--units", choices=["si", "us"], default="us",

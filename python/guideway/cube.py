@@ -694,6 +694,19 @@ def extract_series(cube: Cube, var_name: str, x_name: str, select: Dict[str, int
 # --------------------------------------------------------------------------- writing
 
 
+def script_parser(prog: str, doc: str, description: Optional[str] = None):
+    """A script's argument parser: the first paragraph of its docstring `doc` as the description
+    (unless `description` is given), the rest as the epilog, laid out as written."""
+    import argparse
+
+    return argparse.ArgumentParser(
+        prog=prog,
+        description=doc.split("\n\n")[0] if description is None else description,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=doc.split("\n\n", 1)[1],
+    )
+
+
 def add_common_arguments(parser) -> None:
     parser.add_argument("-o", "--out", required=True, help="PNG file to write")
     parser.add_argument("--svg", action="store_true", help="also write an SVG next to the PNG")
