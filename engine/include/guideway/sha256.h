@@ -15,6 +15,7 @@ class Sha256 {
   Sha256();
   void update(std::string_view data);
   std::array<std::uint8_t, 32> digest();  // finalises; call once
+  std::string hex_digest();                // the same in lower-case hex (64 digits)
 
  private:
   void block(const std::uint8_t* p);

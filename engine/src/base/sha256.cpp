@@ -93,16 +93,20 @@ std::array<std::uint8_t, 32> Sha256::digest() {
   return out;
 }
 
-std::string sha256_hex(std::string_view data) {
-  Sha256 s;
-  s.update(data);
+std::string Sha256::hex_digest() {
   static const char* hex = "0123456789abcdef";
   std::string out;
-  for (std::uint8_t b : s.digest()) {
+  for (std::uint8_t b : digest()) {
     out += hex[b >> 4];
     out += hex[b & 15];
   }
   return out;
+}
+
+std::string sha256_hex(std::string_view data) {
+  Sha256 s;
+  s.update(data);
+  return s.hex_digest();
 }
 
 }  // namespace guideway

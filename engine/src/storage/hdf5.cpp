@@ -287,13 +287,7 @@ std::string digest_of_strings(const std::vector<std::string>& data) {
     h.update(s);
     h.update(std::string_view("\0", 1));
   }
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out;
-  for (auto b : h.digest()) {
-    out += kHex[b >> 4];
-    out += kHex[b & 15];
-  }
-  return out;
+  return h.hex_digest();
 }
 }  // namespace
 
@@ -478,13 +472,7 @@ std::string sha256_of_file_from(int fd, std::uint64_t from, std::uint64_t to, bo
     h.update(std::string_view(buf.data(), static_cast<std::size_t>(n)));
     at += static_cast<std::uint64_t>(n);
   }
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out;
-  for (auto b : h.digest()) {
-    out += kHex[b >> 4];
-    out += kHex[b & 15];
-  }
-  return out;
+  return h.hex_digest();
 }
 }  // namespace
 
