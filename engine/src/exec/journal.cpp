@@ -614,14 +614,27 @@ void Journal::stop_flusher() {
   flusher_.join();
 }
 
+namespace {
+// The 8-byte prefix of the journal record at `offset`: payload length and CRC-32.
+struct RecordPrefix {
+  unsigned char bytes[8];
+  std::uint32_t len = 0, crc = 0;
+};
+RecordPrefix read_prefix(int fd, const std::filesystem::path& path, std::uint64_t offset) {
+  RecordPrefix p;
+  if (!read_fully(fd, p.bytes, 8, offset))
+    throw IoError(path.string() + ": cannot read journal record at byte " + std::to_string(offset));
+  Decoder pd(p.bytes, 8);
+  p.len = pd.u32();
+  p.crc = pd.u32();
+  return p;
+}
+}  // namespace
+
 CaseRecord Journal::read_at(std::uint64_t offset) const {
   flush_pending();
-  unsigned char prefix[8];
-  if (!read_fully(fd_, prefix, 8, offset))
-    throw IoError(path_.string() + ": cannot read journal record at byte " + std::to_string(offset));
-  Decoder pd(prefix, 8);
-  const std::uint32_t len = pd.u32();
-  const std::uint32_t crc = pd.u32();
+  const RecordPrefix prefix = read_prefix(fd_, path_, offset);
+  const std::uint32_t len = prefix.len, crc = prefix.crc;
   std::string payload(len, '\0');
   CaseRecord r;
   if (len > kMaxPayload || !read_fully(fd_, payload.data(), len, offset + 8) ||
@@ -632,16 +645,12 @@ CaseRecord Journal::read_at(std::uint64_t offset) const {
 
 std::string Journal::read_raw_at(std::uint64_t offset) const {
   flush_pending();
-  unsigned char prefix[8];
-  if (!read_fully(fd_, prefix, 8, offset))
-    throw IoError(path_.string() + ": cannot read journal record at byte " + std::to_string(offset));
-  Decoder pd(prefix, 8);
-  const std::uint32_t len = pd.u32();
-  const std::uint32_t crc = pd.u32();
+  const RecordPrefix prefix = read_prefix(fd_, path_, offset);
+  const std::uint32_t len = prefix.len, crc = prefix.crc;
   if (len > kMaxPayload)
     throw IoError(path_.string() + ": corrupt journal record at byte " + std::to_string(offset));
   std::string bytes(8 + static_cast<std::size_t>(len), '\0');
-  std::memcpy(bytes.data(), prefix, 8);
+  std::memcpy(bytes.data(), prefix.bytes, 8);
   if (!read_fully(fd_, bytes.data() + 8, len, offset + 8) || crc32(bytes.data() + 8, len) != crc)
     throw IoError(path_.string() + ": corrupt journal record at byte " + std::to_string(offset));
   return bytes;
