@@ -18,7 +18,7 @@ from engine_binary import guideway_binary
 from guideway_module import load, python_env
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_resume_kill import read_journal  # noqa: E402  (the journal format, parsed once)
+from test_resume_kill import JOB as KILL_JOB, read_journal  # noqa: E402  (journal format and job, once)
 
 # Attributes that record when and by which build the cube was written (cube.cpp), not what it
 # holds: compared apart (git_commit: each cube names the build of the engine that wrote it).
@@ -44,23 +44,10 @@ sweep:
       Mu: [0.0, 0.25]
 """
 
-# 2 x 5000 x 2 = 20,000 cheap cases: long enough to be killed midway.
-BIG_JOB = """guideway: 1
-name: pybig
-study: response
-solver: partial
-fixed:
-  La: 0.0
-  Lp: 0.0
-  harmonics: 4
-sweep:
-  - grid:
-      k: [1, 2]
-      Vc: {linspace: [0.05, 2.5, 5000]}
-  - zip:
-      xi_m: [0.0, 0.02]
-      M: [0.0, 0.1]
-"""
+# 2 x 5000 x 2 = 20,000 cheap cases: long enough to be killed midway (test_resume_kill's job,
+# five times as many speeds).
+BIG_JOB = KILL_JOB.replace("name: killme", "name: pybig").replace("{linspace: [0.05, 2.5, 1000]}",
+                                                                  "{linspace: [0.05, 2.5, 5000]}")
 BIG_CASES = 20000
 
 
