@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -153,15 +152,6 @@ void check_sbatch_value(const std::string& option, const std::string& value, con
     throw UsageError(option + " " + shell_quote(value) + ": expected " + expected);
 }
 
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 struct ScriptInputs {
   fs::path guideway, job, workdir, output, logdir;
   std::string name;
@@ -205,7 +195,7 @@ std::string make_script(const ScriptInputs& in) {
       << " shards (guideway run --shard I/" << n << "),\n"
       << "# then a merge job that starts when every array task has succeeded (afterok).\n";
   s
-    << "# Generated " << utc_now() << " by: " << in.command_line << "\n"
+    << "# Generated " << iso8601_utc_now() << " by: " << in.command_line << "\n"
     << "#   job:      " << in.job.string() << "\n"
     << "#   parts:    " << part_prefix(in.output) << "I-of-" << n << in.output.extension().string()
     << "\n"

@@ -152,6 +152,9 @@ void check_output_target(const std::filesystem::path& output, const std::string&
 std::string describe_existing_output(const std::filesystem::path& path, const std::string& job_name,
                                      bool& same_job);
 
+// The current time in ISO 8601 UTC ("2026-01-31T12:00:00Z"), as the root attribute `created`.
+std::string iso8601_utc_now();
+
 // Writes atomically (temporary OUT.tmp-<pid>, created exclusively, then rename).
 void write_cube(const Cube& cube, const std::filesystem::path& path);
 // Reads and verifies a cube (every dataset's digest and Fletcher-32 checksum); damage is an

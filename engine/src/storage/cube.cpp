@@ -72,15 +72,6 @@ std::vector<std::string> split(const std::string& text) {
   return out;
 }
 
-std::string iso8601_utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 // Integer quantities: written as int64 when every finite value is a whole number.
 bool integer_quantity(const std::string& name) {
   static const std::set<std::string, std::less<>> names = {
@@ -155,6 +146,15 @@ TrailingDim trailing_of(Trailing t) {
 }
 
 }  // namespace
+
+std::string iso8601_utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
 
 std::vector<std::size_t> Cube::shape() const {
   std::vector<std::size_t> s;
