@@ -11,7 +11,7 @@
 #include "guideway/constant_force.h"
 #include "guideway/coupled.h"
 #include "guideway/partial_error.h"
-#include "../tests/unit/coupled_reference.h"  // the Table 2.2 system
+#include "../tests/unit/reference_problems.h"  // the Table 2.2 system
 
 namespace {
 

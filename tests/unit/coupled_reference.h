@@ -2,8 +2,8 @@
 // today's outputs to 1e-12"). tests/data/coupled_one_car_reference.csv holds the outputs of these
 // problems as the single-vehicle solver computed them before trains existed (commit 81e3a3d, by
 // tests/tools/make_coupled_reference.cpp); test_coupled_train.cpp runs the same problems as
-// explicit one-car trains and compares every value. The Table 2.2 system they start from is
-// table_2_2 (also used by test_coupled.cpp, test_pier.cpp and bench/bench_coupled.cpp).
+// explicit one-car trains and compares every value. They start from the Table 2.2 system
+// (reference_problems.h table_2_2).
 #pragma once
 
 #include <map>
@@ -12,22 +12,9 @@
 #include <vector>
 
 #include "guideway/coupled.h"
+#include "reference_problems.h"
 
 namespace guideway::testing {
-
-// The Table 2.2 system (seed Table 2.2 caption): M = 0.15, Omega = 2.2, La = 0.5, Lp = 0.3,
-// K = 10, Mu = 0, Iv = 1, xi_v = 0.25, xi_m = 0; also the base of the coupled tests and benchmarks.
-inline CoupledProblem table_2_2(int k, double Vc) {
-  CoupledProblem p;
-  p.k = k;
-  p.Vc = Vc;
-  p.La = 0.5;
-  p.Lp = 0.3;
-  p.Omega = 2.2;
-  p.M = 0.15;
-  p.vehicle = {10.0, 0.0, 1.0, 0.25};
-  return p;
-}
 
 // Together they cover every branch of the solver: point forces and pads, k = 1, 2, 3, more
 // modes than spans, unsprung masses (Mu > 0), massless dampers (first-order strokes), springs

@@ -7,6 +7,7 @@
 
 #include "csv.h"
 #include "guideway/constant_force.h"
+#include "reference_problems.h"
 
 namespace guideway {
 namespace {
@@ -38,14 +39,7 @@ double fryba_peak(double Vc, double xi, int modes) {
   return peak;
 }
 
-PartialProblem point_force(int k, int modes, double Vc, double xi = 0.0) {
-  PartialProblem p;
-  p.k = k;
-  p.modes = modes;
-  p.Vc = Vc;
-  p.xi_m = xi;
-  return p;
-}
+using guideway::testing::point_force;  // reference_problems.h
 
 // Passage maxima (Ym_passage: while the force is on the span), as the references are.
 // physics.md section 7: Frýba, all modes, undamped: peak 1.757 at Vc ~ 1.24, within 0.5 %.

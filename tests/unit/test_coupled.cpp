@@ -8,29 +8,15 @@
 #include <complex>
 #include <numbers>
 
-#include "coupled_reference.h"
+#include "reference_problems.h"
 #include "guideway/constant_force.h"
 #include "guideway/vehicle.h"
 
 namespace guideway {
 namespace {
 
-using testing::table_2_2;  // the Table 2.2 system (coupled_reference.h)
-
-PartialProblem partial_of(const CoupledProblem& c) {
-  PartialProblem p;
-  p.k = c.k;
-  p.modes = c.modes;
-  p.Vc = c.Vc;
-  p.La = c.La;
-  p.Lp = c.Lp;
-  p.xi_m = c.xi_m;
-  p.camber = c.camber;
-  p.vehicle = c.vehicle;
-  p.Omega = c.Omega;
-  p.M = c.M;
-  return p;
-}
+using testing::partial_of;  // reference_problems.h
+using testing::table_2_2;
 
 // |a - b| <= tol * reference for every harmonic (reference: the largest value of the series, so
 // that tiny harmonics are judged against the response, not against themselves).

@@ -18,6 +18,7 @@
 #include "guideway/beam_modes.h"
 #include "guideway/constant_force.h"
 #include "guideway/coupled.h"
+#include "reference_problems.h"
 
 namespace guideway {
 namespace {
@@ -203,16 +204,7 @@ TEST(IndependentChecks, CoupledLightVehicleWithSpanDampingMatchesPartial) {
     const CoupledResult r = solve_coupled(c);
     ASSERT_TRUE(r.converged) << r.message;
     EXPECT_LT(r.force_variation, 1e-3);
-    PartialProblem q;
-    q.k = c.k;
-    q.Vc = c.Vc;
-    q.La = c.La;
-    q.Lp = c.Lp;
-    q.xi_m = c.xi_m;
-    q.Omega = c.Omega;
-    q.M = c.M;
-    q.vehicle = c.vehicle;
-    const PartialResult s = solve_partial(q);
+    const PartialResult s = solve_partial(testing::partial_of(c));  // reference_problems.h
     EXPECT_NEAR(r.Ym, s.Ym, 0.005 * s.Ym) << pt.k << " " << pt.Vc << " " << pt.xi;
     EXPECT_NEAR(r.Mtm, s.Mtm, 0.005 * s.Mtm) << pt.k << " " << pt.Vc << " " << pt.xi;
     EXPECT_NEAR(r.Yof_max, s.Yof_max, 0.005 * std::abs(s.Yof_max));

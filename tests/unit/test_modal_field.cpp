@@ -12,18 +12,12 @@
 #include "guideway/modal_field.h"
 #include "guideway/numerics.h"
 #include "guideway/study.h"
+#include "reference_problems.h"
 
 namespace guideway {
 namespace {
 
-PartialProblem point_force(int k, int modes, double Vc, double xi = 0.0) {
-  PartialProblem p;
-  p.k = k;
-  p.modes = modes;
-  p.Vc = Vc;
-  p.xi_m = xi;
-  return p;
-}
+using guideway::testing::point_force;  // reference_problems.h
 
 // Issue 10: the passage window ends exactly when the rear pad leaves. The issue's case converges
 // at second order: 256 vs 4096 steps per span agree to < 1e-4 (before the fix: 1.4533 vs 1.4393,

@@ -10,7 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "coupled_reference.h"
+#include "reference_problems.h"
 #include "guideway/coupled.h"
 
 namespace guideway {

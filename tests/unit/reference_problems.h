@@ -1,0 +1,51 @@
+// Problems several unit tests and benchmarks start from, written once: the Table 2.2 system of
+// the coupled tests, the point force of the Fryba checks, and a coupled problem's partially
+// coupled twin.
+#pragma once
+
+#include "guideway/constant_force.h"
+#include "guideway/coupled.h"
+
+namespace guideway::testing {
+
+// The Table 2.2 system (seed Table 2.2 caption): M = 0.15, Omega = 2.2, La = 0.5, Lp = 0.3,
+// K = 10, Mu = 0, Iv = 1, xi_v = 0.25, xi_m = 0.
+inline CoupledProblem table_2_2(int k, double Vc) {
+  CoupledProblem p;
+  p.k = k;
+  p.Vc = Vc;
+  p.La = 0.5;
+  p.Lp = 0.3;
+  p.Omega = 2.2;
+  p.M = 0.15;
+  p.vehicle = {10.0, 0.0, 1.0, 0.25};
+  return p;
+}
+
+// One constant force crossing the unit (La = Lp = 0, the Fryba problem), `modes` modes.
+inline PartialProblem point_force(int k, int modes, double Vc, double xi = 0.0) {
+  PartialProblem p;
+  p.k = k;
+  p.modes = modes;
+  p.Vc = Vc;
+  p.xi_m = xi;
+  return p;
+}
+
+// The same guideway and vehicle for the partially coupled solver.
+inline PartialProblem partial_of(const CoupledProblem& c) {
+  PartialProblem p;
+  p.k = c.k;
+  p.modes = c.modes;
+  p.Vc = c.Vc;
+  p.La = c.La;
+  p.Lp = c.Lp;
+  p.xi_m = c.xi_m;
+  p.camber = c.camber;
+  p.vehicle = c.vehicle;
+  p.Omega = c.Omega;
+  p.M = c.M;
+  return p;
+}
+
+}  // namespace guideway::testing
