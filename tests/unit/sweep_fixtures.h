@@ -1,6 +1,6 @@
 // Shared fixtures of the journal, cube and sweep tests: a small job built directly (no YAML), a
 // cheap deterministic case function with harmonic and span outputs of varying length, a failing
-// corner, and a scratch directory.
+// corner, a scratch directory, and a byte of a file damaged in place.
 #pragma once
 
 #include <unistd.h>
@@ -104,6 +104,17 @@ inline std::vector<OutputInfo> test_catalogue() {
           {"af", "1", "front pad acceleration, cosine coefficient", Trailing::Harmonic, false},
           {"Ym_span", "1", "maximum deflection of each span", Trailing::Span, false},
           {"Yof_max", "1", "largest front pad deflection", Trailing::None, true}};
+}
+
+// Damages a file in place: the byte at `offset` XORed with `mask`.
+inline void xor_byte(const std::filesystem::path& p, std::uintmax_t offset, char mask) {
+  std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(offset));
+  char c = 0;
+  f.read(&c, 1);
+  c = static_cast<char>(c ^ mask);
+  f.seekp(static_cast<std::streamoff>(offset));
+  f.write(&c, 1);
 }
 
 }  // namespace guideway::testing

@@ -265,15 +265,6 @@ std::filesystem::path written_cube(const ScratchDir& dir, Job& job) {
   return dir / "out.h5";
 }
 
-void xor_byte(const std::filesystem::path& p, std::uintmax_t offset) {
-  std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
-  f.seekg(static_cast<std::streamoff>(offset));
-  char c = 0;
-  f.read(&c, 1);
-  c = static_cast<char>(c ^ 0x01);
-  f.seekp(static_cast<std::streamoff>(offset));
-  f.write(&c, 1);
-}
 }  // namespace
 
 // Integrity (docs/cube-format.md): the seal names the job and matches; one bit changed anywhere
@@ -288,7 +279,7 @@ TEST(Cube, SealDetectsOneChangedBitAnywhere) {
   const auto size = std::filesystem::file_size(out);
   for (std::uintmax_t at : {std::uintmax_t{600}, size / 2, size - 1}) {
     std::filesystem::copy_file(out, dir / "d.h5", std::filesystem::copy_options::overwrite_existing);
-    xor_byte(dir / "d.h5", at);
+    guideway::testing::xor_byte(dir / "d.h5", at, 0x01);  // one bit
     try {
       (void)read_cube(dir / "d.h5");
       FAIL() << "damage at byte " << at << " not detected";

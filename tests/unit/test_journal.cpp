@@ -34,13 +34,7 @@ CaseRecord record(const std::string& id, double v, CaseStatus status = CaseStatu
 }
 
 void flip_byte(const std::filesystem::path& p, std::uintmax_t offset) {
-  std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
-  f.seekg(static_cast<std::streamoff>(offset));
-  char c = 0;
-  f.read(&c, 1);
-  c = static_cast<char>(c ^ 0x5A);
-  f.seekp(static_cast<std::streamoff>(offset));
-  f.write(&c, 1);
+  guideway::testing::xor_byte(p, offset, 0x5A);
 }
 
 }  // namespace
