@@ -2,7 +2,8 @@
 // today's outputs to 1e-12"). tests/data/coupled_one_car_reference.csv holds the outputs of these
 // problems as the single-vehicle solver computed them before trains existed (commit 81e3a3d, by
 // tests/tools/make_coupled_reference.cpp); test_coupled_train.cpp runs the same problems as
-// explicit one-car trains and compares every value.
+// explicit one-car trains and compares every value. They start from the Table 2.2 system
+// (reference_problems.h table_2_2).
 #pragma once
 
 #include <map>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "guideway/coupled.h"
+#include "reference_problems.h"
 
 namespace guideway::testing {
 
@@ -20,17 +22,7 @@ namespace guideway::testing {
 // with and without feedback.
 inline std::vector<std::pair<std::string, CoupledProblem>> coupled_reference_cases() {
   std::vector<std::pair<std::string, CoupledProblem>> cases;
-  auto base = [] {
-    CoupledProblem p;
-    p.k = 3;
-    p.Vc = 1.0;
-    p.La = 0.5;
-    p.Lp = 0.3;
-    p.Omega = 2.2;
-    p.M = 0.15;
-    p.vehicle = {10.0, 0.0, 1.0, 0.25};
-    return p;
-  };
+  auto base = [] { return table_2_2(3, 1.0); };
   {
     CoupledProblem p = base();  // the Table 2.2 vehicle on three spans, with the field
     p.field = true;

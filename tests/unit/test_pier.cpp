@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "reference_problems.h"
 #include "guideway/coupled.h"
 
 namespace guideway {
@@ -135,14 +136,7 @@ TEST(Pier, FeedbackAddsTheChordOfThePierCompressionsUnderTheLoad) {
 // difference is second order in the pier-motion ratio, ~1 % here), and the body rms changes by
 // about the one-way first-order estimate.
 TEST(Pier, FeedbackOfStiffPiersMatchesTheOneWayEstimate) {
-  CoupledProblem c;
-  c.k = 3;
-  c.Vc = 1.0;
-  c.La = 0.5;
-  c.Lp = 0.3;
-  c.Omega = 2.2;
-  c.M = 0.15;
-  c.vehicle = {10.0, 0.0, 1.0, 0.25};
+  CoupledProblem c = testing::table_2_2(3, 1.0);
   c.xi_m = 0.02;
   c.piers = PierGroups{400.0, 0.05, 0.015};
   const CoupledResult rigid = solve_coupled(c);
@@ -195,6 +189,29 @@ TEST(Pier, SettlementShapesAreTheReactionInfluenceLines) {
       EXPECT_NEAR(row, 0.0, 1e-13) << k;
       EXPECT_NEAR(tilt, 0.0, 1e-12) << k;
     }
+  }
+}
+
+// The spline through support motions u (pier.h SettlementShapes::spline) is the unit's
+// quasi-static shape for them, sum_j u_j chi_j (linearity; to 1e-12 against the shapes, which the
+// test above checks against StaticBeam), passes through u_q at support q, and a rigid-body motion
+// (u_q = a + b q) is carried as the straight line (no curvature).
+TEST(Pier, SplineIsTheSumOfTheSettlementShapes) {
+  for (int k : {1, 2, 3, 5}) {
+    const SettlementShapes sh(k);
+    std::vector<double> u(static_cast<std::size_t>(k + 1)), line(u.size());
+    for (int q = 0; q <= k; ++q) {
+      u[static_cast<std::size_t>(q)] = std::sin(1.3 * q + 0.4) - 0.2 * q * q;
+      line[static_cast<std::size_t>(q)] = 0.7 - 0.3 * q;
+    }
+    for (double X = 0; X <= k; X += 0.0625) {
+      double sum = 0;
+      for (int j = 0; j <= k; ++j) sum += u[static_cast<std::size_t>(j)] * sh.shape(j, X);
+      EXPECT_NEAR(sh.spline(u, X), sum, 1e-12) << k << " " << X;
+      EXPECT_NEAR(sh.spline(line, X), 0.7 - 0.3 * X, 1e-12) << k << " " << X;
+    }
+    for (int q = 0; q <= k; ++q)
+      EXPECT_NEAR(sh.spline(u, q), u[static_cast<std::size_t>(q)], 1e-13) << k << " " << q;
   }
 }
 
