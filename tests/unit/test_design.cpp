@@ -172,6 +172,129 @@ TEST(Design, Tables52to54) {
   EXPECT_GE(within10[2], 0.95);    // height
 }
 
+// The report's own procedure, run with our kernels (docs/design.md, "How the report's stress
+// columns relate to ours"). Seed Chapter 4 designs by hand on the Vc values its Appendix F
+// tabulates (footnote to Step 2: "Data in Appendix F is tabulated for Vc = 0.33, 0.5, 0.66, and
+// 0.83 and 1.0", i.e. n/6): Step 2 starts "for 150 mph systems" at Vc = 0.66, Step 7 moves to the
+// tabulated Vc nearest to the resulting one ("quite close to a crossing frequency of 0.5 for which
+// data exists in Appendix F. Thus, a second design iteration using Vc = 0.5 should be
+// performed"), and the design is the iteration whose Vc it keeps (EI = 9.52e12 at Vc = 0.5, not
+// the fixed point 0.489); Step 8 takes y_m = Y_m y* at that Vc. This is one design_step per
+// iteration; it ends when the nearest tabulated Vc is the one just used, or one already used (a
+// cycle: the procedure has no answer there, the design is then the last iteration).
+struct GridDesign {
+  DesignStep step;
+  double Ym_passage = 0;  // the report's Y_m at the step's Vc
+  bool cycle = false;
+};
+
+GridDesign report_procedure_on_appendix_f_grid(const DesignProblem& p, const BeamModes& modes) {
+  std::vector<double> grid;
+  for (int n = 1; n <= 12; ++n) grid.push_back(n / 6.0);
+  auto nearest = [&grid](double x) {
+    return *std::min_element(grid.begin(), grid.end(), [x](double a, double b) {
+      return std::abs(a - x) < std::abs(b - x);
+    });
+  };
+  std::vector<double> used;
+  double vc = nearest(0.66);
+  for (;;) {
+    GridDesign g;
+    g.step = design_step(modes, p, vc);
+    used.push_back(vc);
+    const double next = nearest(g.step.Vc_next);
+    g.cycle = next != vc && std::find(used.begin(), used.end(), next) != used.end();
+    if (next == vc || g.cycle) {
+      PartialProblem pp;
+      pp.k = p.k;
+      pp.modes = p.modes;
+      pp.Vc = vc;
+      pp.La = p.attachment_length / p.span_length;
+      pp.Lp = p.pad_length / p.span_length;
+      pp.xi_m = p.xi_m;
+      pp.harmonics = p.harmonics;
+      pp.steps_per_span = p.steps_per_span;
+      g.Ym_passage = solve_partial(modes, pp).Ym_passage;
+      return g;
+    }
+    vc = next;
+  }
+}
+
+// Seed Tables 5.2-5.4: the report's procedure above reproduces the report's columns, and with
+// them its stress column, which our fixed-point designs miss by a median 2.6 % (Design.Tables52to54).
+// Asserted with the issue-10 bounds for the stress column (median |r-1| <= 2 %, >= 90 % within
+// 5 %) on the designs where the procedure ends (not in a cycle), and the median on all designs;
+// EI, h and y_m each to a median 1.5 %: the report prints EI with 2-3 significant figures (a
+// rounding of up to 2 %, half that at the median) and h, y_m with 2-4.
+TEST(Design, Tables52to54ReportProcedureOnAppendixFGrid) {
+  const auto t = testing::read_csv(testing::data_path("report_tables_5_2_to_5_4.csv"));
+  ASSERT_EQ(t.rows.size(), 54u);
+  const std::vector<std::string> cols = {"EI_lb_in2", "height_ft", "ls_over_ym", "stress_psi"};
+  std::vector<std::vector<double>> dev(cols.size()), dev_ended(cols.size());
+  int cycles = 0;
+  std::printf("\nTables 5.2-5.4 by the report's procedure on the Appendix F Vc: ours / report\n");
+  std::printf("table  W lb   k fv  span |  Vc    |   EI      h   y_m  stress\n");
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const auto& row = t.rows[r];
+    DesignProblem p = testing::table_4_3_problem();
+    p.weight = t.number(r, "weight_lb") * kLbf;
+    p.pad_length = t.number(r, "pad_ft") * kFt;
+    p.attachment_length = t.number(r, "attach_ft") * kFt;
+    p.k = std::stoi(row.at("k"));
+    p.fv = t.number(r, "fv_hz");
+    p.span_length = t.number(r, "span_ft") * kFt;
+    const BeamModes modes(p.k, p.k);
+    const GridDesign g = report_procedure_on_appendix_f_grid(p, modes);
+    const DesignStep& st = g.step;
+    const double l = p.span_length;
+    const double y_star = 2 * p.weight * l * l * l / (std::pow(std::numbers::pi, 4) * st.EI_required);
+    const double ym = g.Ym_passage * y_star;
+    const double sigma = std::numbers::pi * std::numbers::pi * p.E * st.section.c * ym / (l * l);
+    const std::vector<double> mine = {st.EI_required / kLbIn2, st.section.height / kFt, l / ym,
+                                      sigma / kPsi};
+    const auto it = row.find("flags");
+    const std::string flags = it == row.end() ? "" : it->second;
+    cycles += g.cycle;
+    std::printf("%-5s %6s %2s %2s %5s | %.3f%s |", row.at("table").c_str(),
+                row.at("weight_lb").c_str(), row.at("k").c_str(), row.at("fv_hz").c_str(),
+                row.at("span_ft").c_str(), st.Vc, g.cycle ? " cycle" : "      ");
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      // ls_over_ym is l_s / y_m: the ratio of y_m is its inverse.
+      double ratio = mine[c] / t.number(r, cols[c]);
+      if (cols[c] == "ls_over_ym") ratio = 1 / ratio;
+      const bool is_flagged = flags.find(cols[c] + ":") != std::string::npos;
+      std::printf(" %6.3f%s", ratio, is_flagged ? "*" : " ");
+      if (is_flagged) continue;
+      dev[c].push_back(std::abs(ratio - 1));
+      if (!g.cycle) dev_ended[c].push_back(std::abs(ratio - 1));
+    }
+    std::printf("\n");
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  auto within5 = [](const std::vector<double>& v) {
+    return static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return x <= 0.05; })) /
+           static_cast<double>(v.size());
+  };
+  std::printf("%d of 54 designs end in a cycle between tabulated Vc\n", cycles);
+  for (std::size_t c = 0; c < cols.size(); ++c)
+    std::printf("%-11s all: median |r-1| %.4f, within 5 %% %.0f %% (n = %zu); procedure ended: "
+                "median %.4f, within 5 %% %.0f %% (n = %zu)\n", cols[c].c_str(), median(dev[c]),
+                100 * within5(dev[c]), dev[c].size(), median(dev_ended[c]),
+                100 * within5(dev_ended[c]), dev_ended[c].size());
+  // Seed 4.2: "For design cases in which Vc < 0.66 convergence is usually very rapid": the
+  // procedure ends for most designs (at least 80 %), so the bounds below speak for the tables.
+  EXPECT_GE(dev_ended[3].size(), 0.8 * static_cast<double>(dev[3].size()));
+  const std::size_t stress = 3;
+  EXPECT_LE(median(dev[stress]), 0.02);
+  EXPECT_LE(median(dev_ended[stress]), 0.02);
+  EXPECT_GE(within5(dev_ended[stress]), 0.90);
+  for (std::size_t c = 0; c < stress; ++c) EXPECT_LE(median(dev[c]), 0.015) << cols[c];
+}
+
 // Seed Fig. 4.4 and the text after it: on the Table 4.4 guideway, at 135, 120, 105 and 90 mph
 // the accelerations stay below the specification (worst ratio < 1), and the design speed
 // itself checks to the design's comfort ratio (1).
