@@ -25,7 +25,6 @@ import csv
 import json
 import math
 import os
-import statistics
 import subprocess
 import sys
 
@@ -129,11 +128,15 @@ def grid_design(row, grid, start=0.66):
         nxt = min(grid, key=lambda x: abs(x - st["vc_next"]))
         if nxt == g or nxt in seen:
             return st, seen, nxt != g
+        if len(seen) > len(grid):
+            sys.exit(f"grid_design: no end after {seen} (Vc_next {st['vc_next']})")
+        g = nxt
 
 
 def stats(devs):
+    """Median |r-1| (the upper median, as the unit tests take it) and the share within 5 %."""
     a = sorted(abs(d) for d in devs)
-    return statistics.median(a), sum(1 for d in a if d <= 0.05) / len(a)
+    return a[len(a) // 2], sum(1 for d in a if d <= 0.05) / len(a)
 
 
 def flagged(row, col):
@@ -146,7 +149,7 @@ def table(title, cand, head=("y_m", "stress")):
     print(f"\n{title}\n")
     cells = [f"{h}: median \\|r-1\\| | within 5 %" for h in (head if two else head[:1])]
     print(f"| quantity | {' | '.join(cells)} | n |")
-    print("|---|---|---|" + ("---|---|" if two else ""))
+    print("|---|---|---|---|" + ("---|---|" if two else ""))
     for name, (a, b) in cand.items():
         parts = [f"{stats(a)[0]:.2%} | {stats(a)[1]:.0%}"]
         if two:
@@ -168,6 +171,7 @@ def main():
         b.append(s_ratio)
 
     rep_span = {}
+    comfort_rep = []  # comfort ratio of the report's span at its own Vc (1 = just meets Fig. 4.1)
 
     def add_rep(name, ratio):
         rep_span.setdefault(name, ([], []))[0].append(ratio)
@@ -218,8 +222,9 @@ def main():
             Ym_rep = ym_rep / y_star(row, EI_rep)
             a_use = a_rep if not flagged(row, "area_in2") else twin_i(h_rep)[1]
             vc_rep = V / (l * f_star(row, EI_rep, a_use))
-            r = response(row, EI_rep, RHO * a_use)
+            r = response(row, EI_rep, RHO * a_use, ["comfort=dot-tlv-1975"])
             add_rep("at the Vc of the report's span (its EI and area)", r["Ym_passage"] / Ym_rep - 1)
+            comfort_rep.append(r["comfort_ratio"])
             g = min(APPENDIX_F, key=lambda x: abs(x - vc_rep))
             Ym_g = design_step(row, g)["out"]["Ym_passage"]
             add_rep("at the Appendix F Vc nearest to it", Ym_g / Ym_rep - 1)
@@ -230,6 +235,10 @@ def main():
           cand)
     table("3. The report's span in our solver: Y_m against the report's y_m / y*(EI_report)",
           rep_span, ("Y_m", "-"))
+    c = sorted(comfort_rep)
+    print(f"\nThe report's spans at their own Vc (EI, area as printed): comfort ratio median "
+          f"{c[len(c) // 2]:.3f}, from {c[0]:.3f} to {c[-1]:.3f}; "
+          f"{sum(x > 1.05 for x in c)} of {len(c)} above 1.05, {sum(x < 0.95 for x in c)} below 0.95")
 
     # 4. The report's hand procedure on a grid of Vc, with our kernels.
     grids = {"Appendix F: Vc = n/6 (0.33, 0.5, 0.66, 0.83, 1.0, ...)": APPENDIX_F,
@@ -280,10 +289,10 @@ def main():
         table(f"4. The report's procedure on the grid {gname} ({cycles} of {len(rows)} designs "
               "end in a cycle)", {k: (v, None) for k, v in dev.items()}, ("ratio", "-"))
         if grid is APPENDIX_F:
-            table("4b. The same, on the designs where the procedure ends (no cycle)",
+            table("4a. The same, on the designs where the procedure ends (no cycle)",
                   {k: (v, None) for k, v in ended.items()}, ("ratio", "-"))
         if alt:
-            table("4a. Candidate y_m at those designs (and sigma with their h)", alt)
+            table("4b. Candidate y_m at those designs (and sigma with their h)", alt)
 
 
 if __name__ == "__main__":

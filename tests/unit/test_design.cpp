@@ -152,6 +152,10 @@ TEST(Design, Tables52to54) {
   // Issue 10: the report's stress columns follow the half-sine relation (median <= 2 %, >= 90 %
   // within 5 %). On our own designs the relation inherits the design's differences in h and y_m
   // (ls_over_ym above: median ~3 %), so there the bound is the deflection column's: median 4 %.
+  // Those differences are the report's design procedure, which evaluates comfort and Y_m at the
+  // Vc values of its Appendix F rather than at the fixed point: run that way, our kernels give the
+  // report's stress column to the issue's bounds (Tables52to54ReportProcedureOnAppendixFGrid;
+  // docs/design.md, "How the report's stress columns relate to ours").
   EXPECT_LE(med_cols, 0.02);
   EXPECT_GE(w5_cols, 0.90);
   EXPECT_LE(med_ours, 0.04);

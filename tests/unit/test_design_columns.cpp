@@ -1,8 +1,9 @@
 // Every printed column of the design tables checked against the seed report with a tolerance
 // taken from the source's precision (issue 12, item 10). The row-by-row table is printed by
 // Design.Tables52to54 (test_design.cpp); here each column gets its own assertion.
-// The stress column is left to the stress-convention change on the physics branch (its definition
-// is being changed there); it is printed by Design.Tables52to54 and not asserted here.
+// The stress column is asserted in test_design.cpp: Design.Tables52to54 (the report's own h, y_m
+// through stress_from: deflection's relation) and Design.Tables52to54ReportProcedureOnAppendixFGrid
+// (the report's Vc-quantised procedure run with our kernels; docs/design.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
