@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <numbers>
 #include <string>
@@ -13,6 +14,8 @@
 #include "csv.h"
 #include "design_fixtures.h"
 #include "guideway/design_case.h"
+#include "guideway/job.h"
+#include "guideway/study.h"
 
 namespace guideway {
 namespace {
@@ -153,9 +156,9 @@ TEST(Design, Tables52to54) {
   // within 5 %). On our own designs the relation inherits the design's differences in h and y_m
   // (ls_over_ym above: median ~3 %), so there the bound is the deflection column's: median 4 %.
   // Those differences are the report's design procedure, which evaluates comfort and Y_m at the
-  // Vc values of its Appendix F rather than at the fixed point: run that way, our kernels give the
-  // report's stress column to the issue's bounds (Tables52to54ReportProcedureOnAppendixFGrid;
-  // docs/design.md, "How the report's stress columns relate to ours").
+  // Vc values of its Appendix F rather than at the fixed point: design_vc: appendix-f runs it
+  // (Tables52to54ReportProcedureOnAppendixFGrid; docs/design.md, "How the report's stress columns
+  // relate to ours").
   EXPECT_LE(med_cols, 0.02);
   EXPECT_GE(w5_cols, 0.90);
   EXPECT_LE(med_ours, 0.04);
@@ -176,104 +179,137 @@ TEST(Design, Tables52to54) {
   EXPECT_GE(within10[2], 0.95);    // height
 }
 
-// The report's own procedure, run with our kernels (docs/design.md, "How the report's stress
-// columns relate to ours"). Seed Chapter 4 designs by hand on the Vc values its Appendix F
-// tabulates (footnote to Step 2: "Data in Appendix F is tabulated for Vc = 0.33, 0.5, 0.66, and
-// 0.83 and 1.0", i.e. n/6): Step 2 starts "for 150 mph systems" at Vc = 0.66, Step 7 moves to the
-// tabulated Vc nearest to the resulting one ("quite close to a crossing frequency of 0.5 for which
-// data exists in Appendix F. Thus, a second design iteration using Vc = 0.5 should be
-// performed"), and the design is the iteration whose Vc it keeps (EI = 9.52e12 at Vc = 0.5, not
-// the fixed point 0.489); Step 8 takes y_m = Y_m y* at that Vc. This is one design_step per
-// iteration; it ends when the nearest tabulated Vc is the one just used, or one already used (a
-// cycle: the procedure has no answer there, the design is then the last iteration).
-struct GridDesign {
-  DesignStep step;
-  double Ym_passage = 0;  // the report's Y_m at the step's Vc
-  bool cycle = false;
-};
+// The report's own procedure: design_vc: appendix-f (design.h, DesignVc::AppendixF; docs/design.md,
+// "How the report's stress columns relate to ours"). Seed Chapter 4 designs by hand on the Vc
+// values its Appendix F tabulates (footnote to Step 2: "Data in Appendix F is tabulated for Vc =
+// 0.33, 0.5, 0.66, and 0.83 and 1.0"): Step 2 starts "for 150 mph systems" at Vc = 0.66, Step 7
+// moves to the tabulated Vc nearest to the resulting one ("quite close to a crossing frequency of
+// 0.5 for which data exists in Appendix F. Thus, a second design iteration using Vc = 0.5 should
+// be performed"), and the design is the iteration whose Vc it keeps: EI = 9.52e12 lb in^2 at
+// Vc = 0.5 (Vc_next 0.489), two iterations. Within 2 % (the EI of the first iteration's test).
+TEST(Design, Table44ByTheReportsProcedure) {
+  DesignProblem p = testing::table_4_3_problem();
+  p.design_vc = DesignVc::AppendixF;
+  const DesignResult d = design_guideway(p);
+  ASSERT_TRUE(d.ok) << d.error;
+  std::printf("Table 4.4 by appendix-f: EI %.4g lb in^2 (report %.4g) at Vc %.3f, own Vc %.3f, "
+              "%d iterations, comfort ratio at its own Vc %.3f\n", d.EI / kLbIn2,
+              report("EI_second_iteration"), d.Vc, d.steps.back().Vc_next, d.iterations,
+              d.comfort_ratio);
+  EXPECT_TRUE(d.converged);
+  EXPECT_EQ(d.iterations, 2);
+  EXPECT_EQ(d.Vc, 0.5);
+  EXPECT_NEAR(d.EI / kLbIn2 / report("EI_second_iteration"), 1.0, 0.02);
+  EXPECT_NEAR(d.steps.back().Vc_next / report("Vc_second_iteration"), 1.0, 0.03);
+  // The design's y_m and stress belong to the tabulated Vc (Step 8), its f1 to its section.
+  EXPECT_NEAR(d.f1, p.speed / (p.span_length * d.steps.back().Vc_next), 1e-9 * d.f1);
+}
 
-GridDesign report_procedure_on_appendix_f_grid(const DesignProblem& p, const BeamModes& modes) {
-  std::vector<double> grid;
-  for (int n = 1; n <= 12; ++n) grid.push_back(n / 6.0);
+// The rule of design_vc: appendix-f on every design of Tables 5.2-5.4: each step's Vc is
+// tabulated; a settled design's Vc is the tabulated value nearest its Vc_next; an unsettled one
+// (a cycle) is the stiffest iteration from the first visit of the repeated Vc on (design.h).
+TEST(Design, AppendixFProcedureRule) {
+  const auto t = testing::read_csv(testing::data_path("report_tables_5_2_to_5_4.csv"));
+  const std::vector<double> grid(std::begin(kAppendixFVc), std::end(kAppendixFVc));
   auto nearest = [&grid](double x) {
     return *std::min_element(grid.begin(), grid.end(), [x](double a, double b) {
       return std::abs(a - x) < std::abs(b - x);
     });
   };
-  std::vector<double> used;
-  double vc = nearest(0.66);
-  for (;;) {
-    GridDesign g;
-    g.step = design_step(modes, p, vc);
-    used.push_back(vc);
-    const double next = nearest(g.step.Vc_next);
-    g.cycle = next != vc && std::find(used.begin(), used.end(), next) != used.end();
-    if (next == vc || g.cycle) {
-      PartialProblem pp;
-      pp.k = p.k;
-      pp.modes = p.modes;
-      pp.Vc = vc;
-      pp.La = p.attachment_length / p.span_length;
-      pp.Lp = p.pad_length / p.span_length;
-      pp.xi_m = p.xi_m;
-      pp.harmonics = p.harmonics;
-      pp.steps_per_span = p.steps_per_span;
-      g.Ym_passage = solve_partial(modes, pp).Ym_passage;
-      return g;
-    }
-    vc = next;
-  }
-}
-
-// Seed Tables 5.2-5.4: the report's procedure above reproduces the report's columns, and with
-// them its stress column, which our fixed-point designs miss by a median 2.6 % (Design.Tables52to54).
-// Asserted with the issue-10 bounds for the stress column (median |r-1| <= 2 %, >= 90 % within
-// 5 %) on the designs where the procedure ends (not in a cycle), and the median on all designs;
-// EI, h and y_m each to a median 1.5 %: the report prints EI with 2-3 significant figures (a
-// rounding of up to 2 %, half that at the median) and h, y_m with 2-4.
-TEST(Design, Tables52to54ReportProcedureOnAppendixFGrid) {
-  const auto t = testing::read_csv(testing::data_path("report_tables_5_2_to_5_4.csv"));
-  ASSERT_EQ(t.rows.size(), 54u);
-  const std::vector<std::string> cols = {"EI_lb_in2", "height_ft", "ls_over_ym", "stress_psi"};
-  std::vector<std::vector<double>> dev(cols.size()), dev_ended(cols.size());
   int cycles = 0;
-  std::printf("\nTables 5.2-5.4 by the report's procedure on the Appendix F Vc: ours / report\n");
-  std::printf("table  W lb   k fv  span |  Vc    |   EI      h   y_m  stress\n");
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const auto& row = t.rows[r];
     DesignProblem p = testing::table_4_3_problem();
     p.weight = t.number(r, "weight_lb") * kLbf;
     p.pad_length = t.number(r, "pad_ft") * kFt;
     p.attachment_length = t.number(r, "attach_ft") * kFt;
-    p.k = std::stoi(row.at("k"));
+    p.k = std::stoi(t.rows[r].at("k"));
     p.fv = t.number(r, "fv_hz");
     p.span_length = t.number(r, "span_ft") * kFt;
-    const BeamModes modes(p.k, p.k);
-    const GridDesign g = report_procedure_on_appendix_f_grid(p, modes);
-    const DesignStep& st = g.step;
-    const double l = p.span_length;
-    const double y_star = 2 * p.weight * l * l * l / (std::pow(std::numbers::pi, 4) * st.EI_required);
-    const double ym = g.Ym_passage * y_star;
-    const double sigma = std::numbers::pi * std::numbers::pi * p.E * st.section.c * ym / (l * l);
-    const std::vector<double> mine = {st.EI_required / kLbIn2, st.section.height / kFt, l / ym,
-                                      sigma / kPsi};
+    p.design_vc = DesignVc::AppendixF;
+    const DesignResult d = design_guideway(p);
+    ASSERT_TRUE(d.ok) << "row " << r << ": " << d.error;
+    ASSERT_FALSE(d.steps.empty());
+    EXPECT_EQ(d.steps.front().Vc, 2.0 / 3);
+    EXPECT_LE(d.steps.size(), grid.size());
+    for (std::size_t i = 1; i < d.steps.size(); ++i)
+      EXPECT_EQ(d.steps[i].Vc, nearest(d.steps[i - 1].Vc_next)) << "row " << r;
+    const double next = nearest(d.steps.back().Vc_next);
+    if (d.converged) {
+      EXPECT_EQ(next, d.steps.back().Vc) << "row " << r;
+      EXPECT_EQ(d.Vc, d.steps.back().Vc);
+      EXPECT_EQ(d.EI, p.E * d.steps.back().section.I);
+    } else {
+      ++cycles;
+      auto first = std::find_if(d.steps.begin(), d.steps.end(),
+                                [next](const DesignStep& s) { return s.Vc == next; });
+      ASSERT_NE(first, d.steps.end() - 1) << "row " << r << ": not a cycle";
+      ASSERT_NE(first, d.steps.end()) << "row " << r << ": not a cycle";
+      auto stiffest = first;
+      for (auto it = first; it != d.steps.end(); ++it)
+        if (it->EI_required > stiffest->EI_required) stiffest = it;
+      EXPECT_EQ(d.EI, p.E * stiffest->section.I) << "row " << r;
+      EXPECT_EQ(d.Vc, stiffest->Vc) << "row " << r;
+    }
+  }
+  std::printf("appendix-f: %d of %zu designs cycle between tabulated Vc\n", cycles, t.rows.size());
+}
+
+// Issue 10's must-show through the user's path: sweeps/report-tables-5-2-to-5-4-appendix-f.yaml
+// (design_vc: appendix-f, stress_from: deflection) against seed Tables 5.2-5.4, every case run as
+// `guideway run` runs it. Issue 10 bounds the stress column: median |r-1| <= 2 %, >= 90 % within
+// 5 %. The report prints EI with 2-3 significant figures (a rounding of up to 2 %, half that at
+// the median) and h, y_m with 2-4: each to a median 1.5 %. Flagged entries (OCR typos the
+// report's own columns contradict) are left out.
+TEST(Design, Tables52to54ReportProcedureOnAppendixFGrid) {
+  const auto t = testing::read_csv(testing::data_path("report_tables_5_2_to_5_4.csv"));
+  ASSERT_EQ(t.rows.size(), 54u);
+  const Job job = load_job(std::string(GUIDEWAY_SOURCE_DIR) +
+                           "/sweeps/report-tables-5-2-to-5-4-appendix-f.yaml");
+  ASSERT_EQ(job.case_count(), 54u);
+  const std::vector<std::string> cols = {"EI_lb_in2", "height_ft", "ls_over_ym", "stress_psi"};
+  std::vector<std::vector<double>> dev(cols.size()), dev_settled(cols.size());
+  int cycles = 0;
+  std::vector<bool> row_seen(t.rows.size(), false);
+  std::printf("\nTables 5.2-5.4 by design_vc: appendix-f, stress_from: deflection: ours / report\n");
+  std::printf("table  W lb   k fv  span |  Vc    it |   EI      h   y_m  stress | comfort ratio\n");
+  for (std::size_t i = 0; i < job.case_count(); ++i) {
+    const CaseSpec spec = job.case_spec(i);
+    auto param = [&spec](const char* key) { return std::get<double>(spec.params.at(key)); };
+    std::size_t r = 0;
+    for (; r < t.rows.size(); ++r)
+      if (std::abs(t.number(r, "weight_lb") * kLbf / param("weight") - 1) < 1e-9 &&
+          std::stoi(t.rows[r].at("k")) == static_cast<int>(param("k")) &&
+          t.number(r, "fv_hz") == param("fv") &&
+          std::abs(t.number(r, "span_ft") * kFt / param("span_length") - 1) < 1e-9)
+        break;
+    ASSERT_LT(r, t.rows.size()) << "case " << i << " is no row of the tables";
+    ASSERT_FALSE(row_seen[r]);
+    row_seen[r] = true;
+    const auto& row = t.rows[r];
+    const CaseResult c = run_case(spec);
+    ASSERT_EQ(c.status, CaseStatus::Done) << "row " << r << ": " << c.error;
+    auto out = [&c](const char* name) { return c.outputs.at(name).at(0); };
+    const bool settled = out("converged") == 1;
+    const std::vector<double> mine = {out("EI") / kLbIn2, out("height") / kFt,
+                                      1 / out("deflection_ratio"), out("stress") / kPsi};
     const auto it = row.find("flags");
     const std::string flags = it == row.end() ? "" : it->second;
-    cycles += g.cycle;
-    std::printf("%-5s %6s %2s %2s %5s | %.3f%s |", row.at("table").c_str(),
+    cycles += !settled;
+    std::printf("%-5s %6s %2s %2s %5s | %.3f%s %d |", row.at("table").c_str(),
                 row.at("weight_lb").c_str(), row.at("k").c_str(), row.at("fv_hz").c_str(),
-                row.at("span_ft").c_str(), st.Vc, g.cycle ? " cycle" : "      ");
-    for (std::size_t c = 0; c < cols.size(); ++c) {
+                row.at("span_ft").c_str(), out("Vc"), settled ? "      " : " cycle",
+                static_cast<int>(out("iterations")));
+    for (std::size_t col = 0; col < cols.size(); ++col) {
       // ls_over_ym is l_s / y_m: the ratio of y_m is its inverse.
-      double ratio = mine[c] / t.number(r, cols[c]);
-      if (cols[c] == "ls_over_ym") ratio = 1 / ratio;
-      const bool is_flagged = flags.find(cols[c] + ":") != std::string::npos;
+      double ratio = mine[col] / t.number(r, cols[col]);
+      if (cols[col] == "ls_over_ym") ratio = 1 / ratio;
+      const bool is_flagged = flags.find(cols[col] + ":") != std::string::npos;
       std::printf(" %6.3f%s", ratio, is_flagged ? "*" : " ");
       if (is_flagged) continue;
-      dev[c].push_back(std::abs(ratio - 1));
-      if (!g.cycle) dev_ended[c].push_back(std::abs(ratio - 1));
+      dev[col].push_back(std::abs(ratio - 1));
+      if (settled) dev_settled[col].push_back(std::abs(ratio - 1));
     }
-    std::printf("\n");
+    std::printf("| %.3f\n", out("comfort_ratio"));
   }
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -283,20 +319,21 @@ TEST(Design, Tables52to54ReportProcedureOnAppendixFGrid) {
     return static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return x <= 0.05; })) /
            static_cast<double>(v.size());
   };
-  std::printf("%d of 54 designs end in a cycle between tabulated Vc\n", cycles);
-  for (std::size_t c = 0; c < cols.size(); ++c)
-    std::printf("%-11s all: median |r-1| %.4f, within 5 %% %.0f %% (n = %zu); procedure ended: "
-                "median %.4f, within 5 %% %.0f %% (n = %zu)\n", cols[c].c_str(), median(dev[c]),
-                100 * within5(dev[c]), dev[c].size(), median(dev_ended[c]),
-                100 * within5(dev_ended[c]), dev_ended[c].size());
+  std::printf("%d of 54 designs cycle between tabulated Vc (the stiffest of the cycle, converged 0)\n",
+              cycles);
+  for (std::size_t col = 0; col < cols.size(); ++col)
+    std::printf("%-11s all: median |r-1| %.4f, within 5 %% %.0f %% (n = %zu); settled: "
+                "median %.4f, within 5 %% %.0f %% (n = %zu)\n", cols[col].c_str(), median(dev[col]),
+                100 * within5(dev[col]), dev[col].size(), median(dev_settled[col]),
+                100 * within5(dev_settled[col]), dev_settled[col].size());
   // Seed 4.2: "For design cases in which Vc < 0.66 convergence is usually very rapid": the
-  // procedure ends for most designs (at least 80 %), so the bounds below speak for the tables.
-  EXPECT_GE(dev_ended[3].size(), 0.8 * static_cast<double>(dev[3].size()));
+  // procedure settles for most designs (at least 80 %), so the settled bounds speak for the tables.
+  EXPECT_GE(dev_settled[3].size(), 0.8 * static_cast<double>(dev[3].size()));
   const std::size_t stress = 3;
   EXPECT_LE(median(dev[stress]), 0.02);
-  EXPECT_LE(median(dev_ended[stress]), 0.02);
-  EXPECT_GE(within5(dev_ended[stress]), 0.90);
-  for (std::size_t c = 0; c < stress; ++c) EXPECT_LE(median(dev[c]), 0.015) << cols[c];
+  EXPECT_LE(median(dev_settled[stress]), 0.02);
+  EXPECT_GE(within5(dev_settled[stress]), 0.90);
+  for (std::size_t col = 0; col < stress; ++col) EXPECT_LE(median(dev[col]), 0.015) << cols[col];
 }
 
 // Seed Fig. 4.4 and the text after it: on the Table 4.4 guideway, at 135, 120, 105 and 90 mph
@@ -518,6 +555,49 @@ TEST(Design, SameDesignInUsAndSiUnits) {
     const double x = a.outputs.at(name).front(), y = b.outputs.at(name).front();
     EXPECT_NEAR(x / y, 1.0, 1e-9) << name;
   }
+}
+
+// The design_vc key (docs/job-files.md): no catalogue default, so a design without it completes
+// and hashes as before the key existed; `exact` is the same design as no key, bit for bit;
+// `appendix-f` changes the case id; a value outside the set is refused naming the key; a design
+// whose own Vc lies beyond the Appendix F tables (1/3 to 1, half a step of 1/6 beyond) fails with
+// the reason instead of a design read off the end table.
+TEST(Design, DesignVcKey) {
+  auto completed = [](std::map<std::string, std::string> typed) {
+    typed.insert({{"weight", "80000 lb"}, {"speed", "150 mph"}, {"pad_length", "30 ft"},
+                  {"attachment_length", "50 ft"}, {"fv", "2 Hz"}, {"span_length", "100 ft"},
+                  {"k", "3"}});
+    ParamSet ps;
+    for (const auto& [key, text] : typed) ps[key] = parse_parameter_value(key, text);
+    return complete_parameters("design", "partial", ps);
+  };
+  const ParamSet none = completed({}), exact = completed({{"design_vc", "exact"}}),
+                 grid = completed({{"design_vc", "appendix-f"}});
+  EXPECT_EQ(none.count("design_vc"), 0u);
+  CaseSpec a, b;
+  a.study = b.study = "design";
+  a.params = none;
+  b.params = grid;
+  EXPECT_NE(case_id_of(a), case_id_of(b));
+  const CaseResult rn = run_design_case(none, false), re = run_design_case(exact, false),
+                   rg = run_design_case(grid, false);
+  ASSERT_EQ(rn.status, CaseStatus::Done) << rn.error;
+  ASSERT_EQ(rg.status, CaseStatus::Done) << rg.error;
+  ASSERT_EQ(rn.outputs.size(), re.outputs.size());
+  for (const auto& [name, v] : rn.outputs) {  // bit for bit (NaN included)
+    const std::vector<double>& w = re.outputs.at(name);
+    ASSERT_EQ(v.size(), w.size()) << name;
+    EXPECT_EQ(std::memcmp(v.data(), w.data(), v.size() * sizeof(double)), 0) << name;
+  }
+  EXPECT_EQ(rg.outputs.at("Vc").front(), 0.5);  // Table 4.4's second iteration
+  EXPECT_NE(rn.outputs.at("Vc").front(), 0.5);
+  EXPECT_THROW(parse_parameter_value("design_vc", "appendix_f"), ParamError);
+  // 450 mph over 50 ft spans, k = 1, f_v 1 Hz: the exact design's Vc is 1.38.
+  const CaseResult far = run_design_case(
+      completed({{"design_vc", "appendix-f"}, {"speed", "450 mph"}, {"span_length", "50 ft"},
+                 {"k", "1"}, {"fv", "1 Hz"}}), false);
+  EXPECT_EQ(far.status, CaseStatus::Failed);
+  EXPECT_NE(far.error.find("outside the Appendix F tables"), std::string::npos) << far.error;
 }
 
 }  // namespace

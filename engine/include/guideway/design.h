@@ -43,6 +43,18 @@ namespace guideway {
 //                  mid-span deflection during the passage and the moment; seed Tables 5.2-5.7).
 enum class StressFrom { Moment, MidspanMoment, Deflection };
 
+// How the design's Vc is found (docs/design.md, "How the report's stress columns relate to ours"):
+//   Exact      the fixed point Vc = Vc_next (bracket + Brent): the section that just meets comfort
+//              at its own crossing frequency; the default, the physically right answer;
+//   AppendixF  the report's Chapter 4 hand procedure on the Vc its Appendix F tabulates
+//              (kAppendixFVc): start at 0.66 (2/3), move to the tabulated Vc nearest Vc_next, stop
+//              when it repeats; the design is that iteration, with y_m and the stress at the
+//              tabulated Vc (seed Tables 4.4, 5.2-5.7). A cycle between tabulated values keeps the
+//              stiffest design of the cycle (converged = false); a design whose own Vc lies more
+//              than half a table step outside the tables fails.
+enum class DesignVc { Exact, AppendixF };
+inline constexpr double kAppendixFVc[] = {1.0 / 3, 0.5, 2.0 / 3, 5.0 / 6, 1.0};
+
 struct DesignProblem {
   // Vehicle (seed Table 4.1 (1)).
   double speed = 0;              // design operating speed v, m/s
@@ -64,6 +76,7 @@ struct DesignProblem {
   ComfortSpec comfort;
   double peak_limit = 0;  // m/s^2 on the time-domain peak body acceleration; 0 = none
   StressFrom stress_from = StressFrom::Moment;
+  DesignVc design_vc = DesignVc::Exact;
   double camber = 0;      // cosine camber amplitude in y* (histories use this value)
   std::optional<double> camber_min, camber_max;  // tolerance band (both or neither)
   std::vector<double> check_speeds;              // m/s, lower-speed check (seed Fig. 4.4)
@@ -101,9 +114,9 @@ struct DesignStep {
 struct DesignResult {
   bool ok = false;
   std::string error;  // why the design failed (too deep, no fixed point, ...)
-  bool converged = false;
+  bool converged = false;  // AppendixF: the tabulated Vc repeated (false: a cycle)
   int iterations = 0;  // evaluations of g(Vc) (each one partially coupled solve per camber end)
-  double Vc = 0;
+  double Vc = 0;       // AppendixF: the tabulated Vc of the design (its own Vc is v / (l_s f1))
   double EI = 0, I = 0, area = 0, height = 0;  // N m^2, m^4, m^2, m
   double mass_per_length = 0;                  // kg/m
   double f1 = 0;                               // f*, Hz

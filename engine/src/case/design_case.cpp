@@ -116,6 +116,11 @@ DesignProblem design_problem_from_params(const ParamSet& ps) {
     p.stress_from = StressFrom::Moment;
   else
     throw ParamError("stress_from", "stress_from must be moment, midspan_moment or deflection, got '" + sf + "'");
+  // design_vc has no catalogue default (an absent key hashes as before): exact when not given.
+  if (const std::string dv = text_or(ps, "design_vc", "exact"); dv == "appendix-f")
+    p.design_vc = DesignVc::AppendixF;
+  else if (dv != "exact")
+    throw ParamError("design_vc", "design_vc must be exact or appendix-f, got '" + dv + "'");
   p.camber = number_or(ps, "camber", 0.0);
   if (lookup(ps, "camber_min")) p.camber_min = number(ps, "camber_min");
   if (lookup(ps, "camber_max")) p.camber_max = number(ps, "camber_max");

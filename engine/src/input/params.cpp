@@ -197,6 +197,11 @@ std::vector<ParamInfo> build_catalogue() {
                          "report's pi^2 E c y_m / l_s^2)",
                          -kInf, true, kInf, true, {"moment", "midspan_moment", "deflection"}),
                    W::Design, std::string("moment")),
+      entry("design_vc", Q::Text, D,
+            "how the design's Vc is found: exact (the fixed point Vc = Vc_next; when not given) "
+            "or appendix-f (the report's hand procedure on the Vc its Appendix F tabulates, "
+            "reproducing seed Tables 4.4, 5.2-5.7)",
+            -kInf, true, kInf, true, {"exact", "appendix-f"}),
       // Model settings.
       with_default(entry("steps_per_span", Q::Integer, B, "time steps per span crossing", 16, true,
                          65536),

@@ -237,7 +237,9 @@ Bracket bracket_fixed_point(FixedPointResidual& g) {
 
 // Stage 3: the section at the root and its span properties.
 void section_outputs(const DesignProblem& p, const DesignStep& st, DesignResult& res) {
-  res.Vc = st.Vc_next;  // = root to the tolerance; consistent with the section's f*
+  // Exact: = root to the tolerance; consistent with the section's f*. AppendixF: the tabulated Vc
+  // at which the report's procedure evaluated comfort and Y_m.
+  res.Vc = p.design_vc == DesignVc::AppendixF ? st.Vc : st.Vc_next;
   res.height = st.section.height;
   res.I = st.section.I;
   res.area = st.section.area;
@@ -250,12 +252,14 @@ void section_outputs(const DesignProblem& p, const DesignStep& st, DesignResult&
   res.y_star = 2 * p.weight * std::pow(p.span_length, 3) / (std::pow(pi, 4) * res.EI);
 }
 
-// Stage 4: accelerations on the designed section at its own Vc (and at the camber band's ends).
+// Stage 4: accelerations on the designed section at its own Vc (and at the camber band's ends);
+// AppendixF too: the comfort of the section the report's procedure gives, at its own f*.
 void comfort_outputs(const BeamModes& modes, const DesignProblem& p, DesignResult& res) {
   const double wv = omega_v(p);
   const double accel_unit = wv * wv * res.y_star;  // m/s^2 per omega_v^2 y*
   const double Omega = res.f1 / p.fv;
-  const Accelerations acc = accelerations(modes, p, res.Vc, Omega, camber_ends(p));
+  const double Vc = p.design_vc == DesignVc::AppendixF ? p.speed / (p.span_length * res.f1) : res.Vc;
+  const Accelerations acc = accelerations(modes, p, Vc, Omega, camber_ends(p));
   const Demand dm = demand_of(p, acc);
   res.comfort_ratio = dm.q * accel_unit;
   res.peak_accel = acc.peak * accel_unit;
@@ -271,17 +275,20 @@ void comfort_outputs(const BeamModes& modes, const DesignProblem& p, DesignResul
   }
   if (p.camber_min) {
     res.camber_min_ratio =
-        demand_of(p, accelerations(modes, p, res.Vc, Omega, {*p.camber_min})).q * accel_unit;
+        demand_of(p, accelerations(modes, p, Vc, Omega, {*p.camber_min})).q * accel_unit;
     res.camber_max_ratio =
-        demand_of(p, accelerations(modes, p, res.Vc, Omega, {*p.camber_max})).q * accel_unit;
+        demand_of(p, accelerations(modes, p, Vc, Omega, {*p.camber_max})).q * accel_unit;
   }
 }
 
 // Stage 5: guideway outputs and histories from one solve at the nominal camber, with the mass
-// ratio.
+// ratio. AppendixF: at the tabulated Vc, as the report's Step 8 (f* = v / (l_s Vc) as in the step).
 void guideway_outputs(const BeamModes& modes, const DesignProblem& p, const DesignStep& st,
                       bool histories, DesignResult& res) {
-  PartialProblem pp = partial_problem(p, res.Vc, res.f1 / p.fv, p.camber);
+  const double Omega = p.design_vc == DesignVc::AppendixF
+                           ? p.speed / (p.span_length * res.Vc) / p.fv
+                           : res.f1 / p.fv;
+  PartialProblem pp = partial_problem(p, res.Vc, Omega, p.camber);
   pp.M = p.weight / kStandardGravity / (res.mass_per_length * p.span_length);
   pp.histories = histories;
   pp.field = true;  // the governing moment anywhere on the unit
@@ -335,12 +342,79 @@ void check_speed_outputs(const BeamModes& modes, const DesignProblem& p, DesignR
   }
 }
 
+// DesignVc::AppendixF (design.h): the report's procedure, one design_step per iteration (at
+// most one per tabulated Vc). Seed 4.2 Step 2 starts "for 150 mph systems" at 0.66; Step 7 moves
+// to the tabulated Vc nearest the computed one ("quite close to a crossing frequency of 0.5 for
+// which data exists in Appendix F. Thus, a second design iteration using Vc = 0.5 should be
+// performed") and keeps that iteration once the Vc repeats. When the nearest tabulated Vc is one
+// used before but not the last one, the procedure cycles and the report gives no rule: the design
+// is the stiffest (largest EI) iteration of the cycle, the conservative one, flagged unsettled.
+struct GridOutcome {
+  DesignStep step;
+  bool settled = false;
+};
+
+GridOutcome appendix_f_procedure(const BeamModes& modes, const DesignProblem& p,
+                                 std::vector<DesignStep>& steps) {
+  auto nearest = [](double x) {
+    double best = kAppendixFVc[0];
+    for (double v : kAppendixFVc)
+      if (std::abs(v - x) < std::abs(best - x)) best = v;
+    return best;
+  };
+  std::vector<double> used;
+  double vc = kAppendixFVc[2];  // 0.66
+  for (;;) {
+    steps.push_back(design_step(modes, p, vc));
+    used.push_back(vc);
+    const double next = nearest(steps.back().Vc_next);
+    if (next == vc) return {steps.back(), true};
+    const auto seen = std::find(used.begin(), used.end(), next);
+    if (seen != used.end()) {
+      const auto first = steps.end() - (used.end() - seen);
+      return {*std::max_element(first, steps.end(), [](const DesignStep& a, const DesignStep& b) {
+                return a.EI_required < b.EI_required;
+              }),
+              false};
+    }
+    vc = next;
+  }
+}
+
+std::string too_deep_error(const DesignProblem& p, const DesignStep& st) {
+  return "section too deep: the design needs I = " + num(st.I_required) + " m^4 but the " +
+         p.section.name() + " family ends at h = " + num(p.section.max_height()) + " m (I = " +
+         num(p.section.max_I()) + " m^4)";
+}
+
 }  // namespace
 
 DesignResult design_guideway(const DesignProblem& p, bool histories) {
   p.validate();
   const BeamModes modes(p.k, p.modes > 0 ? p.modes : p.k);
   DesignResult res;
+  if (p.design_vc == DesignVc::AppendixF) {
+    const GridOutcome grid = appendix_f_procedure(modes, p, res.steps);
+    res.iterations = static_cast<int>(res.steps.size());
+    res.converged = grid.settled;
+    const DesignStep& st = grid.step;
+    // Half a table step beyond the tables' ends the snapped Vc is further from the section's own
+    // than anywhere inside them: the tables hold no data for this design.
+    const double own = st.Vc_next, step = kAppendixFVc[1] - kAppendixFVc[0];
+    if (st.too_deep) {
+      res.error = too_deep_error(p, st);
+    } else if (own < kAppendixFVc[0] - step / 2 || own > kAppendixFVc[4] + step / 2) {
+      res.error = "design_vc appendix-f: the design's own Vc = " + num(own) +
+                  " lies outside the Appendix F tables (1/3 to 1); design_vc: exact designs it";
+    } else {
+      section_outputs(p, st, res);
+      comfort_outputs(modes, p, res);
+      guideway_outputs(modes, p, st, histories, res);
+      check_speed_outputs(modes, p, res);
+      res.ok = true;
+    }
+    return res;
+  }
   FixedPointResidual g{modes, p, res.steps};
   const Bracket br = bracket_fixed_point(g);
   res.iterations = static_cast<int>(res.steps.size());
@@ -360,9 +434,7 @@ DesignResult design_guideway(const DesignProblem& p, bool histories) {
   const DesignStep st = design_step(modes, p, root.root);
   if (st.too_deep) {
     res.ok = false;
-    res.error = "section too deep: the design needs I = " + num(st.I_required) +
-                " m^4 but the " + p.section.name() + " family ends at h = " +
-                num(p.section.max_height()) + " m (I = " + num(p.section.max_I()) + " m^4)";
+    res.error = too_deep_error(p, st);
     return res;
   }
   if (!root.converged) {
