@@ -3,7 +3,7 @@
 // Design.Tables52to54 (test_design.cpp); here each column gets its own assertion.
 // The stress column is asserted in test_design.cpp: Design.Tables52to54 (the report's own h, y_m
 // through stress_from: deflection's relation) and Design.Tables52to54ReportProcedureOnAppendixFGrid
-// (the report's Vc-quantised procedure run with our kernels; docs/design.md).
+// (design_vc: appendix-f, the report's Vc-quantised procedure; docs/design.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
