@@ -176,9 +176,11 @@ fixed:
   const Job d = parse_job(kHead + "fixed:\n  Vc: 0.7\n", "d");
   EXPECT_EQ(r.case_id(2), d.case_id(0));
   // A different physical case, study or solver has a different id.
-  const Job c = parse_job(kHead + "solver: coupled\nfixed:\n  Vc: 0.7\n", "c");
+  // (The coupled solver needs the vehicle's Omega and M: case_rules.cpp refuses it without.)
+  const Job c = parse_job(kHead + "solver: coupled\nfixed:\n  Vc: 0.7\n  Omega: 1\n  M: 0.5\n", "c");
+  const Job cp = parse_job(kHead + "fixed:\n  Vc: 0.7\n  Omega: 1\n  M: 0.5\n", "cp");
   const Job e = parse_job(kHead + "fixed:\n  Vc: 0.7\n  k: 3\n", "e");
-  EXPECT_NE(c.case_id(0), d.case_id(0));
+  EXPECT_NE(c.case_id(0), cp.case_id(0));
   EXPECT_NE(e.case_id(0), d.case_id(0));
 }
 
@@ -415,8 +417,9 @@ TEST(HostileJob, CaseCountsAreBounded) {
   few.max_cases = 10;
   EXPECT_EQ(first_of(kHead + "sweep:\n  - grid:\n      Vc: {from: 0.1, to: 1.1, step: 0.1}\n", few),
             "job.yaml:4:3: sweep: the sweep gives 11 cases (11); at most 10 (--max-cases raises the limit)");
-  // Histories: 1000 cases of k = 20, 65536 steps, La = 20 are ~ 3.6e11 bytes.
-  const std::string big = kHead + "fixed: {k: 20, steps_per_span: 65536, La: 20}\noutputs: [Ym, histories]\n"
+  // Histories: 1000 cases of k = 20, 16384 steps, La = 20 are ~ 2.5e11 bytes (each case under
+  // the 2 GB a case of case_rules.h; 65536 steps would be refused case by case).
+  const std::string big = kHead + "fixed: {k: 20, steps_per_span: 16384, La: 20}\noutputs: [Ym, histories]\n"
                                   "sweep:\n  - grid:\n      Vc: {linspace: [0.1, 2, 1000]}\n";
   const std::string d = first_of(big);
   EXPECT_EQ(d.rfind("job.yaml:6:3: sweep: the job would need about ", 0), 0u) << d;
@@ -530,7 +533,9 @@ namespace {
 // time is kept as "<seconds> s", a distance as metres (SI), a bare number is refused (units
 // rule), and one list may not mix the two (the cube's coordinate is numbers or texts).
 TEST(JobHeadway, DistanceOrTime) {
-  const std::string head = kHead + "fixed: {k: 3, Vc: 1}\n";
+  // A time headway needs the speed (here Vc with the span: f* = 2.51 Hz, v = 76.5 m/s).
+  const std::string head = kHead + "fixed: {k: 3, Vc: 1, span_length: 100 ft, EI: 1e10 N*m^2, "
+                                   "mass_per_length: 1000 kg/m}\n";
   const Job a = parse_job(head + "sweep:\n  - grid:\n      headway: [2 s, 1 min]\n", "job.yaml");
   ASSERT_EQ(a.dims.size(), 1u);
   EXPECT_EQ(std::get<std::string>(a.dims[0].values[0][0]), "2 s");

@@ -15,6 +15,7 @@
 #include <set>
 
 #include "guideway/eurocode.h"
+#include "case_rules.h"
 #include "param_yaml.h"
 #include "text_quote.h"
 #include "train_yaml.h"
@@ -503,6 +504,9 @@ double spectrum_number(const std::string& key, const YAML::Node& node, const cha
   return canonical_number(v);
 }
 
+constexpr double kMinWavelength = 0.01, kMaxWavelength = 1e4;  // m
+constexpr double kMaxPsdScale = 1e3, kMaxPsdDensity = 1.0, kMaxPsdOmega = 1e4;
+
 std::string irregularity_json(const ParamInfo& info, const YAML::Node& node, BareNumbers bare) {
   const std::string& key = info.name;
   const char* expected =
@@ -541,6 +545,10 @@ std::string irregularity_json(const ParamInfo& info, const YAML::Node& node, Bar
                                    row.Mark());
             const double O = spectrum_number(key, row[0], "rad/m", where + " Omega");
             const double S = spectrum_number(key, row[1], "m^2/(rad/m)", where + " S");
+            if (S > kMaxPsdDensity || O > kMaxPsdOmega)
+              throw YamlValueError(key, where + ": Omega must be <= 1e4 rad/m and S <= 1 "
+                                            "m^2/(rad/m) (the German spectra stay below 1e-3)",
+                                   row.Mark());
             if (O <= previous)
               throw YamlValueError(key, "psd table rows must be in increasing Omega (row " +
                                             std::to_string(r + 1) + ")",
@@ -562,8 +570,19 @@ std::string irregularity_json(const ParamInfo& info, const YAML::Node& node, Bar
         lmax = scalar_number(key, v[1], Quantity::Length, 0, false, "longest wavelength", bare);
         if (!(lmax > lmin))
           throw YamlValueError(key, "wavelengths: the longest must exceed the shortest", v.Mark());
+        // Bounds of the spectral quadrature (irregularity.cpp; hostile-input review): shorter
+        // wavelengths than 1 cm or longer than 10 km are outside any track spectrum and made
+        // the adaptive integral run for minutes.
+        if (lmin < kMinWavelength)
+          throw YamlValueError(key, "shortest wavelength must be >= 0.01 m, got " +
+                                        with_unit(lmin, Quantity::Length), v[0].Mark());
+        if (lmax > kMaxWavelength)
+          throw YamlValueError(key, "longest wavelength must be <= 10 km, got " +
+                                        with_unit(lmax, Quantity::Length), v[1].Mark());
       } else if (k == "scale") {
         scale = scalar_number(key, v, Quantity::Dimensionless, 0, true, "scale", bare);
+        if (scale > kMaxPsdScale)
+          throw YamlValueError(key, "scale must be <= 1000, got " + quote(v.Scalar()), v.Mark());
       } else if (k == "seed" || k == "components") {
         const double x = scalar_number(key, v, Quantity::Integer, k == "seed" ? 0 : 1, true, k, bare);
         if (x != std::floor(x) || x > (k == "seed" ? 4294967295.0 : 100000.0))
@@ -1070,6 +1089,7 @@ std::vector<ParamError> parameter_problems(std::string_view study, std::string_v
             "missing: camber_min and camber_max go together");
   }
   problems.insert(problems.end(), c.problems.begin(), c.problems.end());
+  if (problems.empty()) problems = detail::combination_problems(mask, solver, given);  // case_rules.h
   if (!problems.empty()) return problems;
 
   // Relations between values, once every value is individually valid.
@@ -1112,6 +1132,7 @@ std::vector<ParamError> parameter_problems(std::string_view study, std::string_v
       problems.emplace_back(c.has("vc_min") ? "vc_min" : "vc_max",
                             "vc_min (" + fmt_g(lo) + ") must be below vc_max (" + fmt_g(hi) + ")");
   }
+  if (problems.empty()) problems = detail::value_problems(mask, solver, given);  // case_rules.h
   return problems;
 }
 

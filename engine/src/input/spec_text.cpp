@@ -135,8 +135,10 @@ IrregularitySpec irregularity_from_text(std::string_view text) {
     spec.psd.lambda_max = n["wavelengths"][1].as<double>();
   }
   if (n["scale"]) spec.psd.scale = n["scale"].as<double>();
-  if (n["seed"]) spec.seed = n["seed"].as<unsigned long long>();
-  if (n["components"]) spec.components = n["components"].as<int>();
+  // Whole numbers are written in the shortest form (params.cpp format_number): 100000 is
+  // "1e+05", which as<int>() refuses; read them as doubles (range-checked by the job reader).
+  if (n["seed"]) spec.seed = static_cast<unsigned long long>(n["seed"].as<double>());
+  if (n["components"]) spec.components = static_cast<int>(n["components"].as<double>());
   spec.psd.validate();
   return spec;
 }

@@ -2,9 +2,16 @@
 // (train_input.h). Formats in docs/trains.md.
 #include "guideway/train_input.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -21,6 +28,68 @@ using detail::YamlValueError;
 
 constexpr std::uintmax_t kMaxTrainFileBytes = 4u << 20;  // 4 MiB: thousands of cars
 constexpr std::size_t kMaxTrainLoads = 100000;
+constexpr std::size_t kMaxTrainCars = 1000;  // as the `cars` key (params.cpp): per-car outputs
+
+std::string too_many_loads(const std::string& file) {
+  return file + ": more than " + std::to_string(kMaxTrainLoads) + " loads; a train file holds at most " +
+         std::to_string(kMaxTrainLoads);
+}
+std::string too_many_cars(const std::string& file) {
+  return file + ": more than " + std::to_string(kMaxTrainCars) + " cars; a train holds at most " +
+         std::to_string(kMaxTrainCars) + " (as the cars key)";
+}
+
+// A number as the job reader reads it: decimal, finite, the whole text ("0x10", "inf", "1e400"
+// and "3 4" are refused; std::stod would take the first three).
+bool strict_number(const std::string& text, double& v, std::size_t& used) {
+  const char* b = text.data();
+  const char* e = b + text.size();
+  if (b != e && *b == '+') ++b;
+  const auto r = std::from_chars(b, e, v, std::chars_format::general);
+  if (r.ec != std::errc() || !std::isfinite(v)) return false;
+  used = static_cast<std::size_t>(r.ptr - text.data());
+  return true;
+}
+
+// Offset of the first byte that is not well-formed UTF-8 (or a NUL), or npos: a train file's
+// names go into case ids, cubes and JSON, which hold UTF-8 text.
+std::size_t bad_text_byte(const std::string& t) {
+  const auto* b = reinterpret_cast<const unsigned char*>(t.data());
+  const std::size_t n = t.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    if (c == 0) return i;
+    if (c < 0x80) { ++i; continue; }
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;
+    if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c == 0xE0) { len = 3; lo = 0xA0; }
+    else if (c >= 0xE1 && c <= 0xEC) len = 3;
+    else if (c == 0xED) { len = 3; hi = 0x9F; }
+    else if (c >= 0xEE && c <= 0xEF) len = 3;
+    else if (c == 0xF0) { len = 4; lo = 0x90; }
+    else if (c >= 0xF1 && c <= 0xF3) len = 4;
+    else if (c == 0xF4) { len = 4; hi = 0x8F; }
+    else return i;
+    if (i + len > n || b[i + 1] < lo || b[i + 1] > hi) return i;
+    for (std::size_t k = 2; k < len; ++k)
+      if (b[i + k] < 0x80 || b[i + k] > 0xBF) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+
+// line:column (1-based) of byte `pos`.
+std::string line_column(const std::string& t, std::size_t pos) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < pos && i < t.size(); ++i) {
+    if (t[i] == '\n') { ++line; col = 1; } else { ++col; }
+  }
+  return std::to_string(line) + ":" + std::to_string(col);
+}
+
+// A scalar's text, or an error at its position naming what it should be.
+std::string scalar_text(const YAML::Node& n, const std::string& file, const std::string& what);
 
 std::string quote(const std::string& s) { return "\"" + s + "\""; }
 
@@ -90,11 +159,9 @@ double body_value(const std::string& field, const std::string& text, BareNumbers
   const std::string t = trim(text);
   std::size_t used = 0;
   double v = 0;
-  try {
-    v = std::stod(t, &used);
-  } catch (const std::exception&) {
-    throw std::invalid_argument(field + ": expected a number with a unit, got " + quote(text));
-  }
+  if (!strict_number(t, v, used))
+    throw std::invalid_argument(field + ": expected a finite decimal number with a unit, got " +
+                                quote(text));
   const std::string unit = trim(t.substr(used));
   const auto& rows = body_units(field);
   if (unit.empty()) {
@@ -122,6 +189,13 @@ std::string where(const std::string& file, const YAML::Mark& m) {
   return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
 }
 
+std::string scalar_text(const YAML::Node& n, const std::string& file, const std::string& what) {
+  if (!n.IsScalar())
+    throw std::invalid_argument(where(file, n.Mark()) + ": " + what + ": expected text, got " +
+                                detail::node_kind(n));
+  return n.Scalar();
+}
+
 double yaml_quantity(const YAML::Node& n, Quantity q, BareNumbers bare, const std::string& file,
                      const std::string& what) {
   if (!n.IsScalar())
@@ -145,11 +219,13 @@ std::vector<FileCar> cars_from_yaml(const YAML::Node& root, BareNumbers bare,
       throw std::invalid_argument(where(file, kv.first.Mark()) + ": unknown key " + quote(k) +
                                   "; a train file has name and cars");
   }
-  if (root["name"]) name = root["name"].as<std::string>();
+  if (root["name"]) name = scalar_text(root["name"], file, "name");
   const YAML::Node cars = root["cars"];
   if (!cars.IsSequence() || cars.size() == 0)
     throw std::invalid_argument(where(file, cars.Mark()) + ": cars: expected a non-empty list");
   std::vector<FileCar> out;
+  std::size_t load_count = 0;  // counted as read: aliases may repeat a long list of loads
+  if (cars.size() > kMaxTrainCars) throw std::invalid_argument(too_many_cars(file));
   for (const auto& c : cars) {
     FileCar fc;
     fc.name = "car " + std::to_string(out.size() + 1);
@@ -162,10 +238,12 @@ std::vector<FileCar> cars_from_yaml(const YAML::Node& root, BareNumbers bare,
         throw std::invalid_argument(where(file, kv.first.Mark()) + ": unknown key " + quote(k) +
                                     " of a car; expected name, loads, body");
     }
-    if (c["name"]) fc.name = c["name"].as<std::string>();
+    if (c["name"]) fc.name = scalar_text(c["name"], file, "car name");
     const YAML::Node loads = c["loads"];
     if (!loads.IsSequence() || loads.size() == 0)
       throw std::invalid_argument(where(file, loads.Mark()) + ": loads: expected a non-empty list");
+    load_count += loads.size();
+    if (load_count > kMaxTrainLoads) throw std::invalid_argument(too_many_loads(file));
     for (const auto& l : loads) {
       TrainLoad t;
       if (l.IsSequence() && (l.size() == 2 || l.size() == 3)) {
@@ -251,8 +329,10 @@ std::vector<FileCar> cars_from_csv(const std::string& text, BareNumbers bare,
     if (!s.empty() && s.back() == ',') cells.emplace_back();
     return cells;
   };
+  std::size_t load_count = 0;
   while (std::getline(in, line)) {
     ++lineno;
+    if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 BOM
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (trim(line).empty() || trim(line)[0] == '#') continue;
     const std::string at = file + ":" + std::to_string(lineno);
@@ -269,6 +349,12 @@ std::vector<FileCar> cars_from_csv(const std::string& text, BareNumbers bare,
           name = trim(name.substr(0, open));
         }
         Quantity q = Quantity::Text;
+        for (std::size_t j = 0; j < i; ++j) {
+          std::string before = cells[j];
+          if (const auto open = before.find('['); open != std::string::npos) before = before.substr(0, open);
+          if (trim(before) == name)
+            throw std::invalid_argument(at + ": column " + quote(name) + " is given twice");
+        }
         if (name == "car") col_car = static_cast<int>(i);
         else if (name == "position") { col_x = static_cast<int>(i); q = Quantity::Length; }
         else if (name == "load") { col_f = static_cast<int>(i); q = Quantity::Force; }
@@ -305,14 +391,9 @@ std::vector<FileCar> cars_from_csv(const std::string& text, BareNumbers bare,
       const std::string& c = cells[static_cast<std::size_t>(col)];
       std::size_t used = 0;
       double v = 0;
-      try {
-        v = std::stod(c, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != c.size())
+      if (!strict_number(c, v, used) || used != c.size())
         throw std::invalid_argument(at + ": " + header[static_cast<std::size_t>(col)] +
-                                    ": expected a number, got " + quote(c));
+                                    ": expected a finite decimal number, got " + quote(c));
       return v * scale[static_cast<std::size_t>(col)];
     };
     const std::string car = cells[static_cast<std::size_t>(col_car)];
@@ -321,8 +402,10 @@ std::vector<FileCar> cars_from_csv(const std::string& text, BareNumbers bare,
       for (const FileCar& c : out)
         if (c.name == car)
           throw std::invalid_argument(at + ": rows of car " + quote(car) + " must be consecutive");
+      if (out.size() >= kMaxTrainCars) throw std::invalid_argument(too_many_cars(file));
       out.push_back(FileCar{car, {}, std::nullopt});
     }
+    if (++load_count > kMaxTrainLoads) throw std::invalid_argument(too_many_loads(file));
     TrainLoad t;
     t.x = number(col_x);
     t.force = number(col_f);
@@ -334,19 +417,51 @@ std::vector<FileCar> cars_from_csv(const std::string& text, BareNumbers bare,
 }
 
 std::string read_train_file(const std::filesystem::path& path, const std::string& shown) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw std::invalid_argument("cannot read train file " + shown + ": no such file");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw std::invalid_argument("cannot read train file " + shown + ": not a regular file");
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec || size > kMaxTrainFileBytes)
+  // As a job file (job.cpp load_job): open without blocking (a FIFO would wait for a writer),
+  // then insist on a regular file of a bounded size, read at most that much.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) {
+    const int err = errno;
+    throw std::invalid_argument("cannot read train file " + shown + ": " +
+                                (err == ENOENT ? std::string("no such file") : std::strerror(err)));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    throw std::invalid_argument("cannot read train file " + shown + ": " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode))
+    throw std::invalid_argument("cannot read train file " + shown + ": it is a directory");
+  if (!S_ISREG(st.st_mode))
+    throw std::invalid_argument("cannot read train file " + shown + ": not a regular file (a "
+                                "device, FIFO or socket)");
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxTrainFileBytes)
     throw std::invalid_argument("cannot read train file " + shown + ": larger than 4 MiB");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("cannot read train file " + shown);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::invalid_argument("cannot read train file " + shown + ": " + std::strerror(errno));
+    }
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  text.resize(got);
+  if (const std::size_t bad = bad_text_byte(text); bad != std::string::npos) {
+    char buf[160];
+    if (text[bad] == '\0')
+      std::snprintf(buf, sizeof buf, "NUL byte: a train file is UTF-8 text");
+    else
+      std::snprintf(buf, sizeof buf, "byte 0x%02X is not UTF-8: a train file is UTF-8 text",
+                    static_cast<unsigned>(static_cast<unsigned char>(text[bad])));
+    throw std::invalid_argument(shown + ":" + line_column(text, bad) + ": " + buf);
+  }
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 byte order mark
+  return text;
 }
 
 // Canonical text of a train from a file: positions shifted so that the first load is at 0.
@@ -422,9 +537,15 @@ std::string train_json(const YAML::Node& node, BareNumbers bare,
   const std::string kind = node.begin()->first.Scalar();
   const YAML::Node value = node.begin()->second;
   if (kind == "HSLM-B") {
-    if (!value.IsMap() || !value["N"] || !value["d"] || value.size() != 2)
+    if (!value.IsMap() || !value["N"] || !value["d"] || value.size() != 2 ||
+        !value["N"].IsScalar() || !value["d"].IsScalar())
       throw YamlValueError(key, "expected {HSLM-B: {N: n, d: LENGTH}}", value.Mark());
-    const double n = number_from_text(key, value["N"].Scalar(), Quantity::Integer, bare);
+    double n = 0;
+    try {
+      n = number_from_text(key, value["N"].Scalar(), Quantity::Integer, bare);
+    } catch (const UnitError& e) {
+      throw YamlValueError(key, std::string("HSLM-B N: ") + e.what(), value["N"].Mark());
+    }
     if (n < 1 || n != std::floor(n) || n > 1000)
       throw YamlValueError(key, "HSLM-B N must be a whole number from 1 to 1000", value["N"].Mark());
     double d = 0;
@@ -457,7 +578,11 @@ std::string train_json(const YAML::Node& node, BareNumbers bare,
     } else if (ext == ".yaml" || ext == ".yml") {
       YAML::Node root;
       try {
-        root = YAML::Load(text);
+        const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+        if (docs.size() > 1)
+          throw std::invalid_argument(where(shown, docs[1].Mark()) + ": a second YAML document: a "
+                                      "train file holds one document");
+        if (!docs.empty()) root = docs.front();
       } catch (const YAML::Exception& e) {
         throw std::invalid_argument(where(shown, e.mark) + ": " + e.msg);
       }
@@ -493,7 +618,7 @@ Train train_from_param(const std::string& canonical_value, double span_length) {
     throw std::invalid_argument("train: cannot read " + quote(v) + ": " + e.msg);
   }
   try {
-    if (const YAML::Node b = root["hslm-b"]) return hslm_b(b["N"].as<int>(), b["d"].as<double>());
+    if (const YAML::Node b = root["hslm-b"]) return hslm_b(static_cast<int>(b["N"].as<double>()), b["d"].as<double>());
     Train t;
     t.name = root["name"] ? root["name"].as<std::string>() : std::string("train");
     for (const auto& c : root["cars"]) {
