@@ -12,6 +12,7 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <cstring>
@@ -442,13 +443,21 @@ py::tuple run_many(const py::list& cases, int jobs) { return run_many_with(cases
 // `guideway.run`: run_job with the Python progress callback(finished, failed, planned).
 py::tuple run_sweep_py(const std::string& job_path, const std::optional<std::string>& job_text,
                        const std::string& output, int jobs, bool fresh, bool retry_failed,
-                       bool force, const std::string& shard, bool si, std::size_t max_cases,
+                       bool force, const std::string& shard, bool si, long long max_cases,
                        double max_memory, const py::object& progress) {
   return translating([&] {
+    // As the CLI's --max-cases and --max-memory (hostile-input review: -1 was a pybind TypeError
+    // listing the signature, NaN meant no limit).
+    if (max_cases < 1)
+      throw ParamError("max_cases", "expected a number of cases >= 1, got " +
+                                        std::to_string(max_cases));
+    if (!(max_memory >= 0) || !std::isfinite(max_memory))
+      throw ParamError("max_memory", "expected a size in bytes > 0 (or None for the "
+                                     "default 16 GB), got " + std::to_string(max_memory));
     RunRequest request;
     request.job_path = job_path;
     request.job_text = job_text;
-    request.limits.max_cases = max_cases;
+    request.limits.max_cases = static_cast<std::size_t>(max_cases);
     if (max_memory > 0) request.limits.max_memory = max_memory;
     request.bare = si ? BareNumbers::SI : BareNumbers::Reject;
     request.jobs = jobs;
@@ -591,6 +600,10 @@ PYBIND11_MODULE(_core, m) {
     return run_many_with(cases, jobs, true);
   }, py::arg("cases"), py::arg("jobs"));
   m.def("outputs", [](const std::string& study) {
+    if (study != "response" && study != "design")  // outputs_for gave the response catalogue
+      translating([&] {
+        throw ParamError("study", "study must be response or design, got '" + study + "'");
+      });
     py::list out;
     for (const OutputInfo& o : outputs_for(study)) {
       py::dict d;

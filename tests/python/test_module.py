@@ -202,7 +202,10 @@ def test_cases_bad_input_names_the_case_and_key(gw):
 
 def test_a_failed_case_raises_case_error_with_the_cli_message(gw):
     """A case that runs and fails (the CLI's exit 1, its message in --json's "error")."""
-    params = {"solver": "coupled", "k": 3, "Vc": 1.0, "M": 0.1}  # no vehicle frequency scale
+    # A design the section family cannot reach (the family ends at 1 ft); a coupled case without
+    # Omega is refused before it runs now (a JobError, engine/src/input/case_rules.cpp).
+    params = {"study": "design", "weight": "80000 lb", "speed": "150 mph", "span_length": "100 ft",
+              "fv": "2 Hz", "section": "{family: twin_i_beam, max_height: 1 ft}"}
     r = subprocess.run([guideway_binary(), "case", *cli_args(params), "--json"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 1
