@@ -50,6 +50,25 @@ CLI::App* add_table_command(CLI::App& app, Action& action) {
             return static_cast<long>(d);
       return -1;
     };
+    // An explicit --rows or --cols must name a dimension, once, whatever the layout (the comfort
+    // and train tables have no row parameter and ignored a wrong one; hostile-input review).
+    const auto known = [&cube] {
+      std::string k;
+      for (const auto& d : cube.dims)
+        for (const auto& c : d.coords) k += (k.empty() ? "" : ", ") + c.name;
+      return k.empty() ? std::string("none") : k;
+    };
+    if (sub->count("--rows") > 0 && dim_of(o.rows) < 0)
+      throw UsageError("--rows '" + o.rows + "' is not a dimension of the cube (it has: " + known() + ")");
+    if (sub->count("--cols") > 0) {
+      for (std::size_t i = 0; i < o.cols.size(); ++i) {
+        if (dim_of(o.cols[i]) < 0)
+          throw UsageError("--cols '" + o.cols[i] + "' is not a dimension of the cube (it has: " +
+                           known() + ")");
+        for (std::size_t j = 0; j < i; ++j)
+          if (o.cols[j] == o.cols[i]) throw UsageError("--cols '" + o.cols[i] + "' is given twice");
+      }
+    }
     if (sub->count("--cols") == 0) {
       std::vector<std::string> kept;
       for (const std::string& c : o.cols)

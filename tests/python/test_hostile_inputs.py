@@ -144,6 +144,11 @@ CASES = {
     "pier-damping-negative": (T44, ["pier_height=20 ft", "pier_damping=-1"], 2, "pier_damping must be >= 0"),
     "pier-feedback-2": (T44, ["pier_height=20 ft", "pier_feedback=2"], 2, "pier_feedback must be <= 1"),
     "pier-default": (T44, ["pier_height=20 ft"], 0, None),
+    # was: failed case "pier kappa must be > 0 (...), got inf"
+    "pier-height-1e-300": (T44, ["pier_height=1e-300 m"], 2, "the pier's stiffness"),
+    "pier-area-1e300": (T44, ["pier_height=20 ft", "pier_area=1e300 m^2"], 2, "the pier's stiffness"),
+    "pier-height-1e300": (T44, ["pier_height=1e300 m"], 2, "pier_height must be <= 1000 m"),
+    "pier-damping-1e300": (T44, ["pier_height=20 ft", "pier_damping=1e300"], 2, "pier_damping must be <= 100"),
     # irregularity (was: hangs past 20 s, infinite outputs, "bad conversion")
     "irr-wavelengths-reversed": (T44, ["irregularity={psd: german-low, wavelengths: [100 m, 1 m]}"], 2,
                                  "the longest must exceed the shortest"),
@@ -356,6 +361,22 @@ def test_job_that_cannot_run_is_refused_before_any_case(tmp_path, name, command)
     assert p.returncode == 2, err
     assert needle in err, err
     assert not (tmp_path / "results").exists()  # nothing written
+
+
+# ---------------------------------------------------------------- table: explicit axes must exist
+@pytest.mark.parametrize("args, needle", [
+    (["--rows", "zz"], "--rows 'zz' is not a dimension of the cube"),  # was: ignored, exit 0
+    (["--cols", "Vc,Vc"], "--cols 'Vc' is given twice"),
+    (["--cols", "zz"], "--cols 'zz' is not a dimension of the cube"),
+    (["--values", "zz"], "value 'zz' is not an output of the cube"),
+])
+def test_table_refuses_axes_the_cube_does_not_have(tmp_path, args, needle):
+    (tmp_path / "job.yaml").write_text(HEAD + "fixed: {k: 1}\nsweep:\n  - grid:\n      Vc: [0.5, 1]\n")
+    p, _ = engine(["run", "job.yaml", "-o", "c.h5", "-q"], tmp_path)
+    assert p.returncode == 0, p.stderr
+    p, _ = engine(["table", "c.h5", *args], tmp_path)
+    err = p.stderr.decode()
+    assert p.returncode == 2 and needle in err and p.stdout == b"", err
 
 
 # ---------------------------------------------------------------- the Python module

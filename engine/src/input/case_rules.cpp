@@ -270,6 +270,22 @@ std::vector<ParamError> value_problems(unsigned study_mask, std::string_view /*s
                                        "attachment_length / 400 (" + show(la / 400) + " m for " +
                                        show(la) + " m), got " + show(lmin) + " m");
   }
+  // The pier column (pier.h, pier.cpp pier_groups): its stiffness E A / H, its modal mass and the
+  // stiffness ratio kappa = 2 k_p l^3 / (pi^4 EI) must be finite and > 0 (pier_height = 1e-300 m
+  // gave kappa = inf, a failed case).
+  if (const auto h = g.number("pier_height")) {
+    const double E = g.number_or("pier_E", 27.79e9), A = g.number_or("pier_area", 1.8241);
+    const double kp = E * A / *h;
+    const double mass = g.number_or("pier_cap_weight", 0) / 9.80665 +
+                        g.number_or("pier_density", 2402.8) * A * *h / 3.0;
+    double kappa = 1.0;
+    if (const auto ei = g.number("EI"); ei && length)
+      kappa = 2.0 * kp * *length * *length * *length / (std::pow(std::numbers::pi, 4) * *ei);
+    if (!(std::isfinite(kp) && kp > 0 && std::isfinite(kappa) && kappa > 0 && std::isfinite(mass)))
+      out.emplace_back("pier_height", "the pier's stiffness pier_E x pier_area / pier_height (" +
+                                          show(kp) + " N/m) and mass must be finite and > 0 "
+                                          "(with the span: kappa " + show(kappa) + ")");
+  }
   // modes_up_to (beam_modes.cpp modes_for_cutoff): band j holds k modes from (j pi)^2 on, so a
   // cutoff of r f* takes at least k floor(sqrt(r)) modes; at most 50 per span.
   std::optional<double> modes = g.number("modes");

@@ -227,14 +227,14 @@ std::vector<ParamInfo> build_catalogue() {
       // Pier model (pier.h, docs/piers.md; both solvers): on when pier_height is given; the
       // other pier keys default to the reinforced-concrete column of pier.h.
       entry("pier_height", Q::Length, R, "pier column height; turns the pier model on (docs/piers.md)",
-            0, false),
+            0, false, 1e3),
       entry("pier_area", Q::Area, R, "pier column cross-section area (default 1.824 m^2, 5 ft diameter)",
             0, false),
       entry("pier_E", Q::Pressure, R, "pier concrete elastic modulus (default 27.79 GPa, ACI 318 for "
             "f'c = 5000 psi)", 0, false),
       entry("pier_density", Q::Density, R, "pier material density (default 150 lb/ft^3)", 0, true),
       entry("pier_damping", Q::Dimensionless, R, "pier damping ratio (default 0.015, EN 1991-2 "
-            "Table 6.6 reinforced concrete)", 0, true),
+            "Table 6.6 reinforced concrete)", 0, true, 100),
       entry("pier_cap_weight", Q::Force, R, "weight carried at the pier top besides the span "
             "(cap, bearings; default 0)", 0, true),
       entry("pier_feedback", Q::Integer, R, "1: the pier motions act back (support motions as coordinates "
