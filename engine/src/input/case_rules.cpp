@@ -152,6 +152,12 @@ std::vector<ParamError> combination_problems(unsigned study_mask, std::string_vi
     if (solver != "coupled" && g.has("pier_height"))
       add("pier_height", "the pier model with a train runs with solver coupled only "
                          "(the partially coupled train solver has no piers yet)");
+    // The partially coupled train has no vehicle bodies (study.cpp train_setup): no body
+    // accelerations to check ("harmonic 1 of car 1 is not defined").
+    if (solver != "coupled" && g.has("train") && (g.has("comfort") || g.has("comfort_scale")))
+      add(g.has("comfort") ? "comfort" : "comfort_scale",
+          "the comfort check of a train needs its cars' bodies: solver coupled with a train file "
+          "whose cars have two pads (docs/coupled.md), or cars: N of the report's vehicle");
     if (solver == "coupled" && g.has("train")) {
       const std::string& t = *g.text("train");
       if (t.rfind("HSLM-", 0) == 0 || t.rfind("{\"hslm-b\"", 0) == 0)
@@ -176,6 +182,10 @@ std::vector<ParamError> combination_problems(unsigned study_mask, std::string_vi
       add("M", "the fully coupled solver needs the vehicle to span mass ratio: give M (or weight "
                "with the span's mass per length)");
   }
+  // comfort_measure chooses what the comfort check compares: without the check it did nothing.
+  if (g.has("comfort_measure") && !g.has("comfort") && !g.has("comfort_scale"))
+    add("comfort_measure", "comfort_measure chooses what the comfort check compares: give comfort "
+                           "(dot-tlv-1975 or a table) too, or remove comfort_measure");
   // Piers (study.cpp pier_model): the pier keys describe the column pier_height turns on.
   if (!g.has("pier_height")) {
     for (const char* key : {"pier_area", "pier_E", "pier_density", "pier_damping", "pier_cap_weight"})
