@@ -15,6 +15,7 @@
 #include "guideway/errors.h"
 #include "guideway/job.h"
 #include "guideway/params.h"
+#include "guideway/sha256.h"
 #include "guideway/units.h"
 
 namespace guideway::cli {
@@ -84,12 +85,28 @@ std::string json_value(const ParamValue& v) {
   return json_string(s);
 }
 
-std::string json_params(const ParamSet& params) {
+// Per case, a structured value longer than this (a train file inlined: up to 4 MiB) is shown by
+// its SHA-256 and size; the whole value is under "fixed" or "dimensions", once. Written out in
+// every case, 2000 cases of a 2 MB train made a plan of 4 GB (hostile-input review).
+constexpr std::size_t kLongValueBytes = 4096;
+
+std::string json_params(const ParamSet& params, bool shorten = false) {
+  thread_local std::string last_text, last_ref;
   std::string out = "{";
   bool first = true;
   for (const auto& [k, v] : params) {
     if (!first) out += ", ";
     first = false;
+    const std::string* text = std::get_if<std::string>(&v);
+    if (shorten && text && text->size() > kLongValueBytes) {
+      if (*text != last_text) {
+        last_text = *text;
+        last_ref = "{\"sha256\": " + json_string(sha256_hex(*text)) +
+                   ", \"bytes\": " + std::to_string(text->size()) + "}";
+      }
+      out += json_string(k) + ": " + last_ref;
+      continue;
+    }
     out += json_string(k) + ": " + json_value(v);
   }
   return out + "}";
@@ -124,7 +141,7 @@ void print_json(const Job& job, std::size_t done, std::ostream& out) {
   for (std::size_t i = 0; i < n; ++i) {
     const CaseSpec spec = job.case_spec(i);
     out << (i ? "," : "") << "\n    {\"index\": " << i << ", \"id\": " << json_string(case_id_of(spec))
-        << ", \"params\": " << json_params(complete_parameters(spec.study, spec.solver, spec.params))
+        << ", \"params\": " << json_params(complete_parameters(spec.study, spec.solver, spec.params), true)
         << "}";
   }
   out << "\n  ]\n}\n";

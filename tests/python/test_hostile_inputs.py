@@ -366,6 +366,27 @@ def test_job_that_cannot_run_is_refused_before_any_case(tmp_path, name, command)
     assert not (tmp_path / "results").exists()  # nothing written
 
 
+def test_plan_json_names_a_long_train_once(tmp_path):
+    """A train file is inlined in every case: plan --json wrote it per case (2000 cases of a 1.6 MB
+    train: 3.2 GB). Now each case shows its SHA-256 and size, the dimension the whole value."""
+    import hashlib
+    rows = [f"c{i // 100},{i * 0.5},1" for i in range(20000)]
+    (tmp_path / "t.csv").write_bytes(csv(*rows))
+    (tmp_path / "job.yaml").write_text(HEAD + "fixed: {span_length: 2000 m}\nsweep:\n  - grid:\n"
+                                       "      train: [{file: t.csv}]\n      Vc: {linspace: [0.1, 1, 50]}\n")
+    p, _ = engine(["plan", "job.yaml", "--json"], tmp_path)
+    assert p.returncode == 0, p.stderr
+    plan = json.loads(p.stdout)
+    whole = plan["dimensions"][0]["members"][0]["values"][0]
+    assert len(whole["cars"]) == 200
+    text = json.dumps(whole, separators=(",", ":"))
+    ref = plan["cases"][7]["params"]["train"]
+    assert ref["bytes"] > 4096 and len(ref["sha256"]) == 64
+    assert len(p.stdout) < 3 * ref["bytes"]  # once, not 50 times
+    # The reference is the hash of the canonical value the case ids hash.
+    assert ref["bytes"] == len(text.encode()) and ref["sha256"] == hashlib.sha256(text.encode()).hexdigest()
+
+
 # ---------------------------------------------------------------- table: explicit axes must exist
 @pytest.mark.parametrize("args, needle", [
     (["--rows", "zz"], "--rows 'zz' is not a dimension of the cube"),  # was: ignored, exit 0
