@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -73,9 +74,10 @@ struct TrainExtent {
 };
 
 TrainExtent train_extent(const std::string& text) {
-  thread_local std::string last_text;
-  thread_local TrainExtent last;
-  if (text == last_text && !text.empty()) return last;
+  // The trains of a sweep, per thread (a grid may vary the train fastest): a few dozen at most.
+  thread_local std::map<std::string, TrainExtent, std::less<>> seen;
+  if (const auto it = seen.find(text); it != seen.end()) return it->second;
+  if (seen.size() >= 64) seen.clear();
   const Train t = train_from_param(text, NAN);
   TrainExtent e;
   double first = INFINITY, end = -INFINITY;
@@ -89,8 +91,7 @@ TrainExtent train_extent(const std::string& text) {
   }
   e.cars = t.cars.size();
   e.length = e.loads ? end - first : 0.0;
-  last_text = text;
-  last = e;
+  seen.emplace(text, e);
   return e;
 }
 
