@@ -2,11 +2,17 @@
 #include "guideway/modal_field.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
 #include "guideway/numerics.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace guideway {
 
@@ -368,21 +374,89 @@ std::vector<double> support_reactions(const ModalField& field, const FieldSample
 // ---- FieldEnvelope ----
 
 namespace {
+// ---- Exact extremes of many sampled series: Y = C X (rows of C x samples, columns of X). ----
+//
 // Row extremes of Y = C X over the columns of X (nm x n, column-major = point-major samples),
 // each refined by a parabola through its neighbours in time (not the first and last sample);
-// merged into vmax / vmin. Exact on the sample grid without evaluating every sample of every
-// row: Y is evaluated on every kStride-th column (vectorised over the rows), and a stretch
-// between two coarse columns a and b = a + l is evaluated sample by sample only if it could hold
-// a larger extreme: with L_r = sum_m |C_rm| max_{a <= i < b} |X_m,i+1 - X_m,i| (the largest change
-// of row r over one sample of the stretch), every sample of it lies below (y_a + y_b + L_r l) / 2
-// (and above (y_a + y_b - L_r l) / 2); a stretch whose bound cannot beat the row's best is skipped.
-// The maxima, their samples and their refinement are those of the full scan (up to ties).
+// merged into vmax / vmin. The result is that of evaluating every sample of every row: the first
+// largest and the first smallest sample of each row, then its refinement, bit for bit (a sample
+// is always the sum c_r0 x_0 + c_r1 x_1 + ... in that order).
+//
+// Few rows: every sample is evaluated. Otherwise Y is evaluated on every kStride-th column, and a
+// stretch of l = b - a samples between two such columns a, b is evaluated sample by sample only
+// for the rows that it could give a larger extreme. Bounds on the samples a < i < b of row r,
+// from its largest changes over one sample D1_r = sum_m |C_rm| max |X_m,i+1 - X_m,i| and
+// D2_r = sum_m |C_rm| max |X_m,i+1 - 2 X_m,i + X_m,i-1|:
+//   first order   y_i <= (y_a + y_b + D1_r l) / 2      (from y_i <= y_a + D1 (i - a), y_b + D1 (b - i)),
+//   second order  y_i <= max(y_a, y_b) + D2_r l^2 / 8  (y_i less the chord through y_a, y_b is the
+//                 discrete Green's function applied to the second differences: at most
+//                 D2 (i - a) (b - i) / 2),
+// and their mirror images below; the smaller counts. With D1, D2 over the whole series, both are
+// below max(y_a, y_b) + Delta_r, Delta_r = min(D1_r l / 2, D2_r l^2 / 8): a coarse sample above
+// threshold - Delta_r flags the two stretches beside it (all rows at once, bit masks); a flagged
+// stretch is bounded again with its own D1, D2 and the row's threshold of the moment, and
+// evaluated if it can still beat it. A row's threshold is its largest sample so far (a stretch
+// whose bound cannot beat it holds no sample as large, so the first largest sample is found, ties
+// included) or the incoming extreme less what a refinement can add: a refined peak
+// y1 - (y0 - y2)^2 / (8 (y0 - 2 y1 + y2)) exceeds its sample by at most |y0 - 2 y1 + y2| / 8 <=
+// D2_r / 8. Rounding: a sample is a sum of nm products, off by at most nm eps S_r with
+// S_r = sum_m |C_rm| max_i |X_m,i|; a slack of 1e-12 (S_r (1 + l^2) + |threshold|) covers that and
+// the rounding of the bounds (for nm up to thousands of modes).
+constexpr long kStride = 8;
+constexpr long kDenseRows = 8;  // up to this many rows, every sample is evaluated
+
+// hi = y > hi ? y : hi and lo = y < lo ? y : lo elementwise, with ihi / ilo = at where they
+// change (the scalar loop's semantics, NaN included: MAXPD / MINPD return their second operand
+// unless the first is strictly larger / smaller).
+void running_extremes(const double* y, long R, double at, double* hi, double* lo, double* ihi, double* ilo) {
+  long r = 0;
+#if defined(__SSE2__)
+  const __m128d va = _mm_set1_pd(at);
+  for (; r + 2 <= R; r += 2) {
+    const __m128d v = _mm_loadu_pd(y + r), h = _mm_loadu_pd(hi + r), l = _mm_loadu_pd(lo + r);
+    const __m128d up = _mm_cmpgt_pd(v, h), down = _mm_cmplt_pd(v, l);
+    _mm_storeu_pd(hi + r, _mm_max_pd(v, h));
+    _mm_storeu_pd(lo + r, _mm_min_pd(v, l));
+    _mm_storeu_pd(ihi + r, _mm_or_pd(_mm_and_pd(up, va), _mm_andnot_pd(up, _mm_loadu_pd(ihi + r))));
+    _mm_storeu_pd(ilo + r, _mm_or_pd(_mm_and_pd(down, va), _mm_andnot_pd(down, _mm_loadu_pd(ilo + r))));
+  }
+#endif
+  for (; r < R; ++r) {
+    if (y[r] > hi[r]) hi[r] = y[r], ihi[r] = at;
+    if (y[r] < lo[r]) lo[r] = y[r], ilo[r] = at;
+  }
+}
+
+// Bit r of mask: y_r > above_r or y_r < below_r.
+void flag_outside(const double* y, long R, const double* above, const double* below, std::uint64_t* mask) {
+  for (long w = 0; w * 64 < R; ++w) {
+    const long r0 = w * 64, r1 = std::min(R, r0 + 64);
+    std::uint64_t bits = 0;
+    long r = r0;
+#if defined(__SSE2__)
+    for (; r + 2 <= r1; r += 2) {
+      const __m128d v = _mm_loadu_pd(y + r);
+      const __m128d out = _mm_or_pd(_mm_cmpgt_pd(v, _mm_loadu_pd(above + r)), _mm_cmplt_pd(v, _mm_loadu_pd(below + r)));
+      bits |= static_cast<std::uint64_t>(_mm_movemask_pd(out)) << (r - r0);
+    }
+#endif
+    for (; r < r1; ++r)
+      if (y[r] > above[r] || y[r] < below[r]) bits |= std::uint64_t{1} << (r - r0);
+    mask[w] = bits;
+  }
+}
+
 void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vmax, double* vmin,
                    bool refined, std::vector<double>& work) {
-  constexpr long kStride = 8;
   const long R = C.rows(), nm = C.cols();
   if (n <= 0 || R == 0) return;
   const double* c = C.data();
+  auto value = [&](long r, long col) {  // one row's sum, in the order of `column`
+    const double* x = X + col * nm;
+    double v = c[r] * x[0];
+    for (long m = 1; m < nm; ++m) v += c[m * R + r] * x[m];
+    return v;
+  };
   auto column = [&](long col, double* out) {
     const double* x = X + col * nm;
     for (long r = 0; r < R; ++r) out[r] = c[r] * x[0];
@@ -392,93 +466,146 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
       for (long r = 0; r < R; ++r) out[r] += cm[r] * xm;
     }
   };
-  auto value = [&](long r, long col) {  // the column's sum for one row, in the same order
-    const double* x = X + col * nm;
-    double v = c[r] * x[0];
-    for (long m = 1; m < nm; ++m) v += c[m * R + r] * x[m];
-    return v;
+  auto refine = [&](long r, long i, double y1) {
+    if (!refined || i <= 0 || i >= n - 1) return y1;
+    const double y0 = value(r, i - 1), y2 = value(r, i + 1);
+    const double curv = y0 - 2.0 * y1 + y2;
+    return curv != 0 ? y1 - (y0 - y2) * (y0 - y2) / (8.0 * curv) : y1;
   };
-  // Coarse columns 0, s, 2s, ... and the last one.
-  std::vector<long> cols;
-  for (long col = 0; col < n; col += kStride) cols.push_back(col);
-  if (cols.back() != n - 1) cols.push_back(n - 1);
-  const long nc = static_cast<long>(cols.size());
-  work.resize(static_cast<std::size_t>(R * nc + nc * nm));
-  double* Yc = work.data();
-  double* dx = Yc + R * nc;  // per stretch j and mode m: the largest change over one sample
-  for (long j = 0; j < nc; ++j) column(cols[static_cast<std::size_t>(j)], Yc + j * R);
-  for (long j = 0; j + 1 < nc; ++j) {
-    double* d = dx + j * nm;
-    for (long m = 0; m < nm; ++m) d[m] = 0.0;
-    for (long i = cols[static_cast<std::size_t>(j)]; i < cols[static_cast<std::size_t>(j + 1)]; ++i)
-      for (long m = 0; m < nm; ++m) d[m] = std::max(d[m], std::abs(X[(i + 1) * nm + m] - X[i * nm + m]));
+  std::vector<long> ihi(static_cast<std::size_t>(R), 0), ilo(ihi);
+  if (R <= kDenseRows || n <= 2 * kStride) {
+    // Every sample, row by row.
+    for (long r = 0; r < R; ++r) {
+      double h = value(r, 0), l = h;
+      long ih = 0, il = 0;
+      for (long i = 1; i < n; ++i) {
+        const double y = value(r, i);
+        if (y > h) h = y, ih = i;
+        if (y < l) l = y, il = i;
+      }
+      vmax[r] = std::max(vmax[r], refine(r, ih, h));
+      vmin[r] = std::min(vmin[r], refine(r, il, l));
+    }
+    return;
   }
-  auto refine = [&](long r, long col, double y1) {
-    if (!refined || col <= 0 || col >= n - 1) return y1;
-    const double ya = value(r, col - 1), yb = value(r, col + 1);
-    const double curv = ya - 2.0 * y1 + yb;
-    return curv != 0 ? y1 - (ya - yb) * (ya - yb) / (8.0 * curv) : y1;
-  };
-  const Eigen::Map<const Eigen::MatrixXd> Ycm(Yc, R, nc);
-  // Coarse extremes per row (the first sample of a tie), then the stretches that could beat them
-  // (a threshold that fine samples do not raise: more stretches, the same result), all rows at
-  // once: half-width of stretch j = L_rj l_j / 2 with L = |C| dx.
-  std::vector<double> bmax(static_cast<std::size_t>(R)), bmin(bmax.size());
-  std::vector<long> imx(bmax.size(), 0), imn(bmax.size(), 0);
+  // Coarse columns 0, s, 2s, ... and the last one; stretch j runs from col(j) to col(j + 1).
+  const long nc = (n - 1 + kStride - 1) / kStride + 1, ns = nc - 1, words = (R + 63) / 64;
+  auto col = [&](long j) { return std::min(j * kStride, n - 1); };
+  work.resize(static_cast<std::size_t>(R * nc + 13 * R + 2 * nm * ns + 3 * nm));
+  double* Yc = work.data();  // [j * R + r]
+  double* hi = Yc + R * nc;  // per row: the largest / smallest sample so far
+  double* lo = hi + R;
+  double* D1 = lo + R;  // per row: bounds over the whole series
+  double* D2 = D1 + R;
+  double* S = D2 + R;
+  double* thr_hi = S + R;  // per row: what a stretch must beat
+  double* thr_lo = thr_hi + R;
+  double* above = thr_lo + R;  // per row: a coarse sample beyond these flags its stretches
+  double* below = above + R;
+  double* ihc = below + R;  // per row: the first coarse column of hi / lo (exact in a double)
+  double* ilc = ihc + R;
+  double* floor_hi = ilc + R;  // per row: no refinement of a sample below it beats vmax
+  double* floor_lo = floor_hi + R;
+  double* d1 = floor_lo + R;  // per stretch j and mode m: [m * ns + j]
+  double* d2 = d1 + nm * ns;
+  double* g1 = d2 + nm * ns;  // per mode: over the whole series
+  double* g2 = g1 + nm;
+  double* xa = g2 + nm;
+  for (long j = 0; j < nc; ++j) column(col(j), Yc + j * R);
+  for (long m = 0; m < nm; ++m) {
+    const double* x = X + m;
+    double a1 = 0, a2 = 0, ax = std::abs(x[0]);
+    for (long j = 0; j < ns; ++j) {
+      const long a = col(j), b = col(j + 1);
+      double e1 = 0, e2 = 0;
+      for (long i = a; i < b; ++i) e1 = std::max(e1, std::abs(x[(i + 1) * nm] - x[i * nm]));
+      for (long i = a + 1; i < b; ++i)
+        e2 = std::max(e2, std::abs(x[(i + 1) * nm] - 2.0 * x[i * nm] + x[(i - 1) * nm]));
+      for (long i = a + 1; i <= b; ++i) ax = std::max(ax, std::abs(x[i * nm]));
+      if (a > 0)  // a coarse column is interior to the series: a refined peak can sit there
+        a2 = std::max(a2, std::abs(x[(a + 1) * nm] - 2.0 * x[a * nm] + x[(a - 1) * nm]));
+      d1[m * ns + j] = e1;
+      d2[m * ns + j] = e2;
+      a1 = std::max(a1, e1);
+      a2 = std::max(a2, e2);
+    }
+    g1[m] = a1, g2[m] = a2, xa[m] = ax;
+  }
+  for (long r = 0; r < R; ++r) D1[r] = D2[r] = S[r] = 0.0;
+  for (long m = 0; m < nm; ++m) {
+    const double* cm = c + m * R;
+    for (long r = 0; r < R; ++r) {
+      const double w = std::abs(cm[r]);
+      D1[r] += w * g1[m];
+      D2[r] += w * g2[m];
+      S[r] += w * xa[m];
+    }
+  }
+  // Coarse extremes per row and the first coarse column holding each (as a double: exact).
+  std::copy(Yc, Yc + R, hi);
+  std::copy(Yc, Yc + R, lo);
+  std::fill(ihc, ilc + R, 0.0);
+  for (long j = 1; j < nc; ++j) running_extremes(Yc + j * R, R, static_cast<double>(col(j)), hi, lo, ihc, ilc);
   for (long r = 0; r < R; ++r) {
-    double hi = Yc[r], lo = Yc[r];
-    long ih = 0, il = 0;
-    for (long j = 1; j < nc; ++j) {
-      const double y = Yc[j * R + r];
-      if (y > hi) hi = y, ih = cols[static_cast<std::size_t>(j)];
-      if (y < lo) lo = y, il = cols[static_cast<std::size_t>(j)];
-    }
-    bmax[static_cast<std::size_t>(r)] = hi, bmin[static_cast<std::size_t>(r)] = lo;
-    imx[static_cast<std::size_t>(r)] = ih, imn[static_cast<std::size_t>(r)] = il;
+    ihi[static_cast<std::size_t>(r)] = static_cast<long>(ihc[r]);
+    ilo[static_cast<std::size_t>(r)] = static_cast<long>(ilc[r]);
   }
-  Eigen::ArrayXd thr_hi = Eigen::Map<const Eigen::ArrayXd>(bmax.data(), R);
-  Eigen::ArrayXd thr_lo = Eigen::Map<const Eigen::ArrayXd>(bmin.data(), R);
-  const Eigen::MatrixXd Cabs = C.cwiseAbs();
-  {
-    // The incoming extremes raise the thresholds too: a stretch none of whose samples can beat
-    // them by more than a refinement could add is skipped, which leaves the merged result as
-    // the full scan's. A refined peak exceeds its sample by at most |y_{i-1} - y_{i+1}| / 8 <=
-    // L / 4 (the sample is the largest of the three), so the margin is L_max / 2 (0 unrefined).
-    Eigen::ArrayXd Lmax = Eigen::ArrayXd::Zero(R);
-    if (refined && nc > 1)
-      Lmax = (Cabs * Eigen::Map<const Eigen::MatrixXd>(dx, nm, nc - 1)).rowwise().maxCoeff().array();
-    for (long r = 0; r < R; ++r) {
-      thr_hi(r) = std::max(thr_hi(r), vmax[r] - 0.5 * Lmax(r) * (1.0 + 1e-12));
-      thr_lo(r) = std::min(thr_lo(r), vmin[r] + 0.5 * Lmax(r) * (1.0 + 1e-12));
-    }
+  const double ls = static_cast<double>(kStride);  // no stretch is longer
+  const double q1 = 0.5 * ls * (1.0 + 1e-12), q2 = 0.125 * ls * ls * (1.0 + 1e-12), tol = 1e-12 * (1.0 + ls * ls);
+  for (long r = 0; r < R; ++r) {
+    const double margin = refined ? D2[r] * (0.125 + 1e-12) + 1e-12 * S[r] : 0.0;
+    thr_hi[r] = std::max(hi[r], vmax[r] - margin);
+    thr_lo[r] = std::min(lo[r], vmin[r] + margin);
+    const double delta = std::min(q1 * D1[r], q2 * D2[r]) + tol * S[r];
+    above[r] = thr_hi[r] - delta - 1e-12 * std::abs(thr_hi[r]);
+    below[r] = thr_lo[r] + delta + 1e-12 * std::abs(thr_lo[r]);
+    floor_hi[r] = vmax[r] - margin;
+    floor_lo[r] = vmin[r] + margin;
   }
-  Eigen::ArrayXd mid(R), half(R);
-  for (long j = 0; j + 1 < nc; ++j) {
-    const long a = cols[static_cast<std::size_t>(j)], b = cols[static_cast<std::size_t>(j + 1)];
+  std::vector<std::uint64_t> flags(static_cast<std::size_t>(nc * words));
+  for (long j = 0; j < nc; ++j) flag_outside(Yc + j * R, R, above, below, flags.data() + j * words);
+  for (long j = 0; j < ns; ++j) {
+    const long a = col(j), b = col(j + 1);
     if (b - a < 2) continue;
-    mid = 0.5 * (Ycm.col(j).array() + Ycm.col(j + 1).array());
-    half.matrix().noalias() = Cabs * Eigen::Map<const Eigen::VectorXd>(dx + j * nm, nm);
-    if (!((mid + 0.5 * static_cast<double>(b - a) * half * (1.0 + 1e-12) + 1e-12 * mid.abs() > thr_hi) ||
-          (mid - 0.5 * static_cast<double>(b - a) * half * (1.0 + 1e-12) - 1e-12 * mid.abs() < thr_lo)).any())
-      continue;
-    half *= 0.5 * static_cast<double>(b - a);
-    // A relative 1e-12 covers the rounding of the bound.
-    half += 1e-12 * (mid.abs() + half);
-    for (long r = 0; r < R; ++r) {
-      if (!(mid(r) + half(r) > thr_hi(r)) && !(mid(r) - half(r) < thr_lo(r))) continue;
-      double& hi = bmax[static_cast<std::size_t>(r)];
-      double& lo = bmin[static_cast<std::size_t>(r)];
-      for (long col = a + 1; col < b; ++col) {
-        const double y = value(r, col);
-        if (y > hi || (y == hi && col < imx[static_cast<std::size_t>(r)])) hi = y, imx[static_cast<std::size_t>(r)] = col;
-        if (y < lo || (y == lo && col < imn[static_cast<std::size_t>(r)])) lo = y, imn[static_cast<std::size_t>(r)] = col;
+    const double l = static_cast<double>(b - a);
+    const double p1 = 0.5 * l * (1.0 + 1e-12), p2 = 0.125 * l * l * (1.0 + 1e-12), t = 1e-12 * (1.0 + l * l);
+    const double* ya = Yc + j * R;
+    const double* yb = ya + R;
+    for (long w = 0; w < words; ++w) {
+      std::uint64_t bits = flags[static_cast<std::size_t>(j * words + w)] | flags[static_cast<std::size_t>((j + 1) * words + w)];
+      while (bits) {
+        const long r = w * 64 + std::countr_zero(bits);
+        bits &= bits - 1;
+        // The stretch's own differences, against the threshold of the moment.
+        double l1 = 0, l2 = 0;
+        for (long m = 0; m < nm; ++m) {
+          const double cw = std::abs(c[m * R + r]);
+          l1 += cw * d1[m * ns + j];
+          l2 += cw * d2[m * ns + j];
+        }
+        const double mid = 0.5 * (ya[r] + yb[r]);
+        const double s = t * S[r] + 1e-12 * std::abs(mid);
+        const double top = std::min(mid + p1 * l1, std::max(ya[r], yb[r]) + p2 * l2) + s;
+        const double bottom = std::max(mid - p1 * l1, std::min(ya[r], yb[r]) - p2 * l2) - s;
+        if (!(top > thr_hi[r]) && !(bottom < thr_lo[r])) continue;
+        std::size_t q = static_cast<std::size_t>(r);
+        for (long i = a + 1; i < b; ++i) {
+          const double y = value(r, i);
+          if (y > hi[r] || (y == hi[r] && i < ihi[q])) hi[r] = y, ihi[q] = i;
+          if (y < lo[r] || (y == lo[r] && i < ilo[q])) lo[r] = y, ilo[q] = i;
+        }
+        thr_hi[r] = std::max(thr_hi[r], hi[r]);
+        thr_lo[r] = std::min(thr_lo[r], lo[r]);
       }
     }
   }
+  // Only a row whose best sample reached the incoming extreme less the margin was scanned to its
+  // first largest sample (and only that sample is a peak, whose refinement the margin bounds);
+  // below it, every sample and every refinement of the row stays below the incoming extreme.
   for (long r = 0; r < R; ++r) {
     const std::size_t q = static_cast<std::size_t>(r);
-    vmax[r] = std::max(vmax[r], refine(r, imx[q], bmax[q]));
-    vmin[r] = std::min(vmin[r], refine(r, imn[q], bmin[q]));
+    if (!(hi[r] < floor_hi[r])) vmax[r] = std::max(vmax[r], refine(r, ihi[q], hi[r]));
+    if (!(lo[r] > floor_lo[r])) vmin[r] = std::min(vmin[r], refine(r, ilo[q], lo[r]));
   }
 }
 }  // namespace
