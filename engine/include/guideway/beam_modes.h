@@ -87,15 +87,19 @@ class ShapeSampler {
   const std::vector<double>& integral() const { return integral_; }  // integral_0^x phi_m
 
  private:
-  void evaluate_exact();
+  void enter_span();  // the span's coefficients and the exact basis at x
   void update_outputs();
   const BeamModes& modes_;
   Outputs outputs_;
+  int nm_, k_;
   double x0_, dx_, x_ = 0;
   long index_ = -1;
   int span_ = -2;  // span index of x (-1 before the unit, k after it)
-  std::vector<std::array<double, 4>> basis_;   // per mode: b(xi)
-  std::vector<std::array<double, 4>> step_;    // per mode: cos L dx, sin L dx, e^{L dx}, e^{-L dx}
+  // Per mode m, flat [4 m + q]: the basis b(xi) at x, the step factors (cos L dx, sin L dx,
+  // e^{L dx}, e^{-L dx}) and the current span's coefficients; per mode: L, e^{-L}, and the
+  // antiderivative at the current span's start.
+  std::vector<double> basis_, step_, coef_;
+  std::vector<double> lambda_, exp_neg_lambda_, start_;
   std::vector<double> shape_, integral_;
 };
 

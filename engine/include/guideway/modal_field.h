@@ -70,6 +70,8 @@ class StaticBeam {
   Eigen::MatrixXd Tinv_;  // inverse of the (k-1) x (k-1) three-moment matrix (4 on, 1 off)
   std::vector<std::array<double, 4>> poly_;  // [span * (k+1) + j]: R_j = sum c_q a^q on the span
   std::vector<double> qstart_;               // [span * (k+1) + j]: integral of R_j from 0 to span
+  // [span * (k+1) + j]: the antiderivative's coefficients c_0, c_1 / 2, c_2 / 3, c_3 / 4.
+  std::vector<std::array<double, 4>> ipoly_;
 };
 
 // Modal coefficients of the field quantities at the stations and supports.

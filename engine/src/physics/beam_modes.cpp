@@ -248,61 +248,91 @@ double BeamModes::pad_average(int m, double Xc, double Lp) const {
 // ---------------------------------------------------------------------------------------------
 
 ShapeSampler::ShapeSampler(const BeamModes& modes, double x0, double dx, Outputs outputs)
-    : modes_(modes), outputs_(outputs), x0_(x0), dx_(dx) {
-  const int n = modes.size();
-  basis_.resize(n);
-  step_.resize(n);
+    : modes_(modes), outputs_(outputs), nm_(modes.size()), k_(modes.spans()), x0_(x0), dx_(dx) {
+  const std::size_t n = static_cast<std::size_t>(nm_);
+  basis_.assign(4 * n, 0.0);
+  step_.resize(4 * n);
+  coef_.assign(4 * n, 0.0);
+  lambda_.resize(n);
+  exp_neg_lambda_.resize(n);
+  start_.assign(n, 0.0);
   shape_.assign(n, 0.0);
   integral_.assign(n, 0.0);
-  for (int m = 0; m < n; ++m) {
-    const double l = modes.mode(m).lambda;
-    step_[m] = {std::cos(l * dx), std::sin(l * dx), std::exp(l * dx), std::exp(-l * dx)};
+  for (std::size_t m = 0; m < n; ++m) {
+    const BeamMode& mode = modes.mode(static_cast<int>(m));
+    const double l = mode.lambda;
+    lambda_[m] = l;
+    exp_neg_lambda_[m] = mode.exp_neg_lambda;
+    step_[4 * m] = std::cos(l * dx);
+    step_[4 * m + 1] = std::sin(l * dx);
+    step_[4 * m + 2] = std::exp(l * dx);
+    step_[4 * m + 3] = std::exp(-l * dx);
   }
 }
 
 void ShapeSampler::seek(long n) {
   const double x = x0_ + static_cast<double>(n) * dx_;
-  const int k = modes_.spans();
-  int span = x < 0 ? -1 : (x >= k ? k : static_cast<int>(std::floor(x)));
+  // floor(x) for 0 <= x < k (truncation is floor there), -1 before the unit, k after it.
+  const int span = x < 0 ? -1 : (x >= k_ ? k_ : static_cast<int>(x));
   const bool advance = (n == index_ + 1) && span == span_;
   index_ = n;
   x_ = x;
+  const bool entered = span != span_;
   span_ = span;
-  if (span < 0 || span >= k) {
-    for (int m = 0; m < modes_.size(); ++m) {
-      shape_[m] = 0.0;
-      integral_[m] = span < 0 ? 0.0 : modes_.mode(m).integral_start[k];
-    }
+  if (span < 0 || span >= k_) {
+    if (entered)
+      for (int m = 0; m < nm_; ++m) {
+        shape_[m] = 0.0;
+        integral_[m] = span < 0 ? 0.0 : modes_.mode(m).integral_start[k_];
+      }
     return;
   }
   if (advance) {
-    for (int m = 0; m < modes_.size(); ++m) {
-      auto& b = basis_[m];
-      const auto& s = step_[m];
+    double* b = basis_.data();
+    const double* s = step_.data();
+    for (int m = 0; m < nm_; ++m, b += 4, s += 4) {
       const double sn = b[0] * s[0] + b[1] * s[1];
       const double cs = b[1] * s[0] - b[0] * s[1];
-      b = {sn, cs, b[2] * s[2], b[3] * s[3]};
+      b[0] = sn;
+      b[1] = cs;
+      b[2] = b[2] * s[2];
+      b[3] = b[3] * s[3];
     }
   } else {
-    evaluate_exact();
+    enter_span();
   }
   update_outputs();
 }
 
-void ShapeSampler::evaluate_exact() {
+void ShapeSampler::enter_span() {
   const double xi = x_ - span_;
-  for (int m = 0; m < modes_.size(); ++m) basis_[m] = basis(modes_.mode(m).lambda, xi);
+  for (int m = 0; m < nm_; ++m) {
+    const BeamMode& mode = modes_.mode(m);
+    const std::array<double, 4> b = basis(mode.lambda, xi);
+    const std::array<double, 4>& c = mode.coef[static_cast<std::size_t>(span_)];
+    for (int q = 0; q < 4; ++q) {
+      basis_[static_cast<std::size_t>(4 * m + q)] = b[q];
+      coef_[static_cast<std::size_t>(4 * m + q)] = c[q];
+    }
+    start_[static_cast<std::size_t>(m)] = mode.integral_start[static_cast<std::size_t>(span_)];
+  }
 }
 
 void ShapeSampler::update_outputs() {
-  const int n = modes_.size();
+  // The expressions of dot() and span_integral(), in their order.
+  const double* b = basis_.data();
+  const double* c = coef_.data();
   if (outputs_ & kShape)
-    for (int m = 0; m < n; ++m) shape_[m] = dot(modes_.mode(m).coef[span_], basis_[m]);
+    for (int m = 0; m < nm_; ++m)
+      shape_[m] = c[4 * m] * b[4 * m] + c[4 * m + 1] * b[4 * m + 1] + c[4 * m + 2] * b[4 * m + 2] +
+                  c[4 * m + 3] * b[4 * m + 3];
   if (outputs_ & kIntegral)
-    for (int m = 0; m < n; ++m) {
-      const auto& mode = modes_.mode(m);
-      integral_[m] = mode.integral_start[span_] +
-                     span_integral(mode.coef[span_], basis_[m], mode.lambda, mode.exp_neg_lambda);
+    for (int m = 0; m < nm_; ++m) {
+      const double* bm = b + 4 * m;
+      const double* cm = c + 4 * m;
+      integral_[m] = start_[m] + (cm[0] * (1.0 - bm[1]) + cm[1] * bm[0] + cm[2] * (bm[2] - exp_neg_lambda_[m]) +
+                                  cm[3] * (1.0 - bm[3])) /
+                                     lambda_[m];
     }
 }
 

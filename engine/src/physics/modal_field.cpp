@@ -105,6 +105,7 @@ void StaticBeam::prepare_polynomials() {
   // R_j(X) is a cubic in the local position a on each span (three-moment right-hand sides are
   // cubic): interpolate it exactly at a = 0, 1/3, 2/3, 1, then integrate.
   poly_.assign(static_cast<std::size_t>(k_) * (k_ + 1), {});
+  ipoly_.assign(poly_.size(), {});
   qstart_.assign(static_cast<std::size_t>(k_ + 1) * (k_ + 1), 0.0);
   Eigen::Matrix4d V;
   for (int r = 0; r < 4; ++r) {
@@ -124,6 +125,7 @@ void StaticBeam::prepare_polynomials() {
     for (int j = 0; j <= k_; ++j) {
       auto& pc = poly_[static_cast<std::size_t>(sp) * (k_ + 1) + j];
       for (int q = 0; q < 4; ++q) pc[q] = c(q, j);
+      ipoly_[static_cast<std::size_t>(sp) * (k_ + 1) + j] = {pc[0], pc[1] / 2, pc[2] / 3, pc[3] / 4};
       qstart_[static_cast<std::size_t>(sp + 1) * (k_ + 1) + j] =
           qstart_[static_cast<std::size_t>(sp) * (k_ + 1) + j] + pc[0] + pc[1] / 2 + pc[2] / 3 + pc[3] / 4;
     }
@@ -132,31 +134,37 @@ void StaticBeam::prepare_polynomials() {
 
 void StaticBeam::add_pad_reactions(double Xc, double Lp, double share, double* R) const {
   const int J = k_ + 1;
+  // loaded_span without the library floor (X >= 0 here: truncation is floor).
+  auto locate = [this](double X, int& s, double& a) {
+    X = std::clamp(X, 0.0, static_cast<double>(k_));
+    s = std::min(static_cast<int>(X), k_ - 1);
+    a = X - s;
+  };
   if (Lp <= 0) {
     if (Xc < 0 || Xc > k_) return;
     int s;
     double a;
-    loaded_span(k_, Xc, s, a);
-    for (int j = 0; j < J; ++j) {
-      const auto& c = poly_[static_cast<std::size_t>(s) * J + j];
-      R[j] += share * (c[0] + a * (c[1] + a * (c[2] + a * c[3])));
-    }
+    locate(Xc, s, a);
+    const std::array<double, 4>* c = poly_.data() + static_cast<std::size_t>(s) * J;
+    for (int j = 0; j < J; ++j) R[j] += share * (c[j][0] + a * (c[j][1] + a * (c[j][2] + a * c[j][3])));
     return;
   }
   const double lo = std::max(Xc - 0.5 * Lp, 0.0), hi = std::min(Xc + 0.5 * Lp, static_cast<double>(k_));
   if (!(hi > lo)) return;
   int sl, sh;
   double al, ah;
-  loaded_span(k_, lo, sl, al);
-  loaded_span(k_, hi, sh, ah);
+  locate(lo, sl, al);
+  locate(hi, sh, ah);
   const double w = share / Lp;
+  // The antiderivative c0 a + c1 a^2 / 2 + c2 a^3 / 3 + c3 a^4 / 4 from the span's start, with the
+  // divided coefficients precomputed (a * c3 / 4 = a * (c3 / 4) exactly: a power of two).
+  const std::array<double, 4>* cl = ipoly_.data() + static_cast<std::size_t>(sl) * J;
+  const std::array<double, 4>* ch = ipoly_.data() + static_cast<std::size_t>(sh) * J;
+  const double* qsl = qstart_.data() + static_cast<std::size_t>(sl) * J;
+  const double* qsh = qstart_.data() + static_cast<std::size_t>(sh) * J;
   for (int j = 0; j < J; ++j) {
-    const auto& cl = poly_[static_cast<std::size_t>(sl) * J + j];
-    const auto& ch = poly_[static_cast<std::size_t>(sh) * J + j];
-    const double ql = qstart_[static_cast<std::size_t>(sl) * J + j] +
-                      al * (cl[0] + al * (cl[1] / 2 + al * (cl[2] / 3 + al * cl[3] / 4)));
-    const double qh = qstart_[static_cast<std::size_t>(sh) * J + j] +
-                      ah * (ch[0] + ah * (ch[1] / 2 + ah * (ch[2] / 3 + ah * ch[3] / 4)));
+    const double ql = qsl[j] + al * (cl[j][0] + al * (cl[j][1] + al * (cl[j][2] + al * cl[j][3])));
+    const double qh = qsh[j] + ah * (ch[j][0] + ah * (ch[j][1] + ah * (ch[j][2] + ah * ch[j][3])));
     R[j] += w * (qh - ql);
   }
 }
