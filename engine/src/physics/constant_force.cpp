@@ -105,46 +105,15 @@ ModalHistory integrate_passage(const BeamModes& modes, const PartialProblem& p) 
   ModalHistory hist;
   hist.grid = passage_grid(modes, p);
   const PassageGrid& g = hist.grid;
-  std::vector<HoldStep> hold(g.nm), hold_last(g.nm);
-  for (int m = 0; m < g.nm; ++m) {
-    hold[m] = first_order_hold(modes.mode(m).frequency_ratio, p.xi_m, g.dtau);
-    if (g.last_fraction > 0)
-      hold_last[m] = first_order_hold(modes.mode(m).frequency_ratio, p.xi_m, g.dtau * g.last_fraction);
-  }
+  std::vector<double> w(g.nm);
+  for (int m = 0; m < g.nm; ++m) w[m] = modes.mode(m).frequency_ratio;
   PadForcing forcing(modes, p, g);
-  std::vector<double> force(g.nm), force_next(g.nm);
-  forcing.evaluate(force);
-  hist.alpha.assign(static_cast<std::size_t>(g.points) * g.nm, 0.0);
-  hist.force.assign(hist.alpha.size(), 0.0);
-  hist.velocity.assign(hist.alpha.size(), 0.0);
-  std::copy(force.begin(), force.end(), hist.force.begin());
-  std::vector<Eigen::Vector2d> state(g.nm, Eigen::Vector2d::Zero());
-  for (long n = 1; n < g.points; ++n) {
-    const bool last = n >= g.uniform;  // the shorter step to s_exit
-    if (last) {
-      std::fill(force_next.begin(), force_next.end(), 0.0);  // both pads have left: no load
-    } else {
-      forcing.next();
-      forcing.evaluate(force_next);
-    }
-    double* a = &hist.alpha[static_cast<std::size_t>(n) * g.nm];
-    double* f = &hist.force[static_cast<std::size_t>(n) * g.nm];
-    double* v = &hist.velocity[static_cast<std::size_t>(n) * g.nm];
-    for (int m = 0; m < g.nm; ++m) {
-      const HoldStep& hs = last ? hold_last[m] : hold[m];
-      state[m] = hs.Phi * state[m] + hs.G0 * force[m] + hs.G1 * force_next[m];
-      a[m] = state[m](0);
-      v[m] = state[m](1);
-      f[m] = force_next[m];
-    }
-    force.swap(force_next);
-  }
-  hist.exit_a.resize(g.nm);
-  hist.exit_v.resize(g.nm);
-  for (int m = 0; m < g.nm; ++m) {
-    hist.exit_a[m] = state[m](0);
-    hist.exit_v[m] = state[m](1);
-  }
+  auto pads = [&](long n, std::vector<double>& f) {
+    if (n > 0) forcing.next();
+    forcing.evaluate(f);
+  };
+  hold_histories(w, p.xi_m, g.dtau, g.uniform, g.points, g.last_fraction, pads, hist.alpha, hist.velocity,
+                 hist.force, hist.exit_a, hist.exit_v);
   return hist;
 }
 

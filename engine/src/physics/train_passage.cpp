@@ -125,38 +125,12 @@ ModalHistory integrate_train(const BeamModes& modes, const TrainPassageProblem& 
   ModalHistory hist;
   hist.grid = train_grid(modes, p);
   const TrainGrid& g = hist.grid;
-  std::vector<HoldStep> hold(g.nm), hold_last(g.nm);
-  for (int m = 0; m < g.nm; ++m) {
-    hold[m] = first_order_hold(modes.mode(m).frequency_ratio, p.xi_m, g.dtau);
-    if (g.last_fraction > 0)
-      hold_last[m] = first_order_hold(modes.mode(m).frequency_ratio, p.xi_m, g.dtau * g.last_fraction);
-  }
+  std::vector<double> w(g.nm);
+  for (int m = 0; m < g.nm; ++m) w[m] = modes.mode(m).frequency_ratio;
   TrainForcing forcing(modes, p, g);
-  std::vector<double> force(g.nm), force_next(g.nm);
-  forcing.evaluate(0, force);
-  const std::size_t size = static_cast<std::size_t>(g.points) * g.nm;
-  hist.alpha.assign(size, 0.0);
-  hist.velocity.assign(size, 0.0);
-  hist.force.assign(size, 0.0);
-  std::copy(force.begin(), force.end(), hist.force.begin());
-  std::vector<Eigen::Vector2d> state(g.nm, Eigen::Vector2d::Zero());
-  for (long n = 1; n < g.points; ++n) {
-    const bool last = n >= g.uniform;
-    if (last) std::fill(force_next.begin(), force_next.end(), 0.0);  // every load has left
-    else forcing.evaluate(n, force_next);
-    const std::size_t o = static_cast<std::size_t>(n) * g.nm;
-    for (int m = 0; m < g.nm; ++m) {
-      const HoldStep& hs = last ? hold_last[m] : hold[m];
-      state[m] = hs.Phi * state[m] + hs.G0 * force[m] + hs.G1 * force_next[m];
-      hist.alpha[o + m] = state[m](0);
-      hist.velocity[o + m] = state[m](1);
-      hist.force[o + m] = force_next[m];
-    }
-    force.swap(force_next);
-  }
-  hist.exit_a.resize(g.nm);
-  hist.exit_v.resize(g.nm);
-  for (int m = 0; m < g.nm; ++m) hist.exit_a[m] = state[m](0), hist.exit_v[m] = state[m](1);
+  auto loads = [&](long n, std::vector<double>& f) { forcing.evaluate(n, f); };
+  hold_histories(w, p.xi_m, g.dtau, g.uniform, g.points, g.last_fraction, loads, hist.alpha, hist.velocity,
+                 hist.force, hist.exit_a, hist.exit_v);
   return hist;
 }
 
