@@ -8,6 +8,7 @@
 #include <complex>
 #include <limits>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 namespace guideway {
@@ -87,6 +88,43 @@ inline FourierSeries fourier_analysis(const std::vector<double>& y, int H) {
     const double scale = 2.0 / static_cast<double>(P);
     f.a[i - 1] = as * scale;
     f.b[i - 1] = bs * scale;
+  }
+  return f;
+}
+
+// fourier_analysis of two series of the same length at once (the rotations computed once for both):
+// the same coefficients, bit for bit, as two calls.
+inline std::pair<FourierSeries, FourierSeries> fourier_analysis(const std::vector<double>& y,
+                                                                const std::vector<double>& u, int H) {
+  const long P = static_cast<long>(y.size());
+  if (static_cast<long>(u.size()) != P) return {fourier_analysis(y, H), fourier_analysis(u, H)};
+  std::pair<FourierSeries, FourierSeries> f;
+  for (FourierSeries* g : {&f.first, &f.second}) {
+    g->a.assign(H, 0.0);
+    g->b.assign(H, 0.0);
+  }
+  for (long j = 0; j < P; ++j) f.first.a0 += y[j];
+  for (long j = 0; j < P; ++j) f.second.a0 += u[j];
+  f.first.a0 /= static_cast<double>(P);
+  f.second.a0 /= static_cast<double>(P);
+  for (int i = 1; i <= H; ++i) {
+    const double dth = 2.0 * kPi * i / static_cast<double>(P);
+    const std::complex<double> rot(std::cos(dth), std::sin(dth));
+    std::complex<double> z(1.0, 0.0);
+    double as = 0, bs = 0, cs = 0, ds = 0;
+    for (long j = 0; j < P; ++j) {
+      if ((j & 63) == 0) z = std::polar(1.0, dth * static_cast<double>(j));  // bound the drift
+      as += y[j] * z.real();
+      bs += y[j] * z.imag();
+      cs += u[j] * z.real();
+      ds += u[j] * z.imag();
+      z *= rot;
+    }
+    const double scale = 2.0 / static_cast<double>(P);
+    f.first.a[i - 1] = as * scale;
+    f.first.b[i - 1] = bs * scale;
+    f.second.a[i - 1] = cs * scale;
+    f.second.b[i - 1] = ds * scale;
   }
   return f;
 }

@@ -414,7 +414,7 @@ void fourier_stage(const PadDeflections& d, int H, PartialResult& r) {
     r.Yof_max = std::max(r.Yof_max, -d.front[j]);
     r.Yor_max = std::max(r.Yor_max, -d.rear[j]);
   }
-  FourierSeries ff = fourier_analysis(d.front, H), fr = fourier_analysis(d.rear, H);
+  auto [ff, fr] = fourier_analysis(d.front, d.rear, H);
   r.af0 = ff.a0;
   r.af = std::move(ff.a);
   r.bf = std::move(ff.b);

@@ -345,7 +345,7 @@ void car_fourier(const CarDeflections& d, int H, int k, TrainCarResult& r) {
     r.Yof_max = std::max(r.Yof_max, -d.front[j]);
     r.Yor_max = std::max(r.Yor_max, -d.rear[j]);
   }
-  FourierSeries ff = fourier_analysis(d.front, H), fr = fourier_analysis(d.rear, H);
+  auto [ff, fr] = fourier_analysis(d.front, d.rear, H);
   if (d.delta != 0) {
     for (FourierSeries* f : {&ff, &fr})
       for (int i = 1; i <= H; ++i) {
