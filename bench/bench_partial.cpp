@@ -96,3 +96,25 @@ BENCHMARK(BM_PartialDeckAccelCutoff)
     ->Args({15, 0})->Args({15, 1})->Args({20, 0})->Args({20, 1})
     ->Unit(benchmark::kMicrosecond);
 }  // namespace
+
+namespace {
+// Issue 10: the cost of the pier options on the reference case with the field: rigid supports
+// (0), piers driven one way by the support reactions (1), and pier_feedback (2: the support
+// motions act back on the chain). The piers are of the order of the default reinforced-concrete
+// column on the Table 4.4 span (kappa = k_p y*/W ~ 400, tests/unit/test_pier.cpp; mu = 0.03,
+// zeta = 0.015, pier.h); the cost hardly depends on their values.
+void BM_PartialPiers(benchmark::State& state) {
+  guideway::PartialProblem p = reference_case(3, 3);
+  p.field = true;
+  if (state.range(0) > 0) {
+    guideway::PierGroups piers;
+    piers.kappa = 400.0;
+    piers.mu = 0.03;
+    piers.zeta = 0.015;
+    p.piers = piers;
+    p.pier_feedback = state.range(0) == 2;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(guideway::solve_partial(p));
+}
+BENCHMARK(BM_PartialPiers)->ArgName("piers")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+}  // namespace
