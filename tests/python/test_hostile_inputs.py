@@ -163,8 +163,11 @@ CASES = {
                             "shortest wavelength must be >= 0.01 m"),
     "irr-wavelength-1e6-km": (T44, ["irregularity={psd: german-low, wavelengths: [1 m, 1e6 km]}"], 2,
                               "longest wavelength must be <= 10 km"),
-    "irr-wavelength-vs-la": (T44, ["irregularity={psd: german-low, wavelengths: [2 cm, 1 m]}"], 2,
-                             "at least attachment_length / 400"),
+    # was: refused (attachment_length / 400): the quadrature's tolerance per piece of the band ran
+    # for minutes past ~800 pieces; it is now relative to the whole band (irregularity.cpp).
+    "irr-wavelength-vs-la": (T44, ["irregularity={psd: german-low, wavelengths: [2 cm, 1 m]}"], 0, None),
+    "irr-long-attachment-1-cm": ([a for a in T44 if not a.startswith("attachment_length=")], ["attachment_length=300 m",
+                                       "irregularity={psd: german-low, wavelengths: [1 cm, 100 m]}"], 0, None),
     "irr-wavelength-time": (T44, ["irregularity={psd: german-low, wavelengths: [1 s, 2 s]}"], 2, '"s" measures a time'),
     "irr-wavelength-bare": (T44, ["irregularity={psd: german-low, wavelengths: [1, 2]}"], 2, "bare number 1 for a length"),
     "irr-scale-1e308": (T44, ["irregularity={psd: german-low, scale: 1e308}"], 2, "scale must be <= 1000"),

@@ -115,9 +115,9 @@ TEST(HostileRules, IrregularityBandIsBoundedForTheQuadrature) {
   EXPECT_THROW(irr("{psd: german-low, scale: 1e308}"), ParamError);
   EXPECT_THROW(irr("{psd: {table: [[1, 1e300], [2, 1e300]]}}"), ParamError);
   ParamSet p = table44();
-  p["irregularity"] = irr("{psd: german-low, wavelengths: [2 cm, 1 m]}");  // 15.24 m > 400 x 2 cm
-  EXPECT_TRUE(has(first("response", "partial", p), "at least attachment_length / 400"));
-  p["irregularity"] = irr("{psd: german-low, wavelengths: [4 cm, 1 m]}");
+  // Short wavelengths against a long attachment are no longer refused (the quadrature's tolerance
+  // is relative to the whole band: Irregularity.ManyPiecesOfTheBand).
+  p["irregularity"] = irr("{psd: german-low, wavelengths: [2 cm, 1 m]}");
   EXPECT_EQ(first("response", "partial", p), "(none)");
   // Whole numbers of 100000 and more are written "1e+05": read back as numbers (was: yaml-cpp
   // "bad conversion" when the case ran).

@@ -93,6 +93,29 @@ TEST(Irregularity, SpectralIntegralMatchesIndependentQuadrature) {
     }
 }
 
+// A band of many interference pieces: 100 ft between the pads over wavelengths down to 5 cm is
+// 610 pieces of pi / l_a (the integral's tolerance per piece drove the bisection of near-empty
+// pieces to full depth: 38 s; it is now relative to the whole band). Against composite Simpson
+// on a grid of 60 points a piece; the 1e-4 as above.
+TEST(Irregularity, ManyPiecesOfTheBand) {
+  RandomVehicle v = table_4_4_vehicle();
+  v.l_a = 30.48;
+  RoughnessSpectrum s = german_spectrum("german-low");
+  s.lambda_min = 0.05;
+  const RandomResponse r = random_response(v, s);
+  const int n = 1200000;
+  const double a = s.Omega_min(), b = s.Omega_max(), h = (b - a) / n;
+  for (int front = 0; front < 2; ++front) {
+    double sum = 0;
+    for (int i = 0; i <= n; ++i) {
+      const double O = a + i * h;
+      sum += std::norm(random_gain(v, front == 1, O)) * s.density(O) * (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2));
+    }
+    const double simpson = std::sqrt(sum * h / 3);
+    EXPECT_NEAR(front ? r.rms_front : r.rms_rear, simpson, 1e-4 * simpson) << "front " << front;
+  }
+}
+
 // With the pads at one point (l_a = 0) pitch is not excited and front = rear = heave; at
 // w_hat -> 0 the body follows the profile (|T| -> w_hat^2, acceleration omega^2 r).
 TEST(Irregularity, GainLimits) {

@@ -263,24 +263,6 @@ std::vector<ParamError> value_problems(unsigned study_mask, std::string_view /*s
                                       " m: the next one arrives after this one has left), got " +
                                       show(*distance) + " m" + as_time);
   }
-  // The random irregularity's spectral integral (irregularity.cpp band_integral) is split at
-  // every half period pi / l_a of the front/rear interference; beyond about 800 half periods in
-  // the band (l_a > 400 shortest wavelengths) its adaptive quadrature ran for minutes.
-  if (const std::string* irr = g.text("irregularity")) {
-    const std::size_t at = irr->find("\"wavelengths\":[");
-    double lmin = NAN;
-    if (at != std::string::npos) {
-      const char* b = irr->data() + at + 15;
-      std::from_chars(b, irr->data() + irr->size(), lmin);
-    }
-    const double la = g.has("attachment_length") ? *g.number("attachment_length")
-                      : length                   ? g.number_or("La", 0) * *length
-                                                 : 0.0;
-    if (lmin > 0 && la > 400 * lmin)
-      out.emplace_back("irregularity", "the shortest wavelength must be at least "
-                                       "attachment_length / 400 (" + show(la / 400) + " m for " +
-                                       show(la) + " m), got " + show(lmin) + " m");
-  }
   // The pier column (pier.h, pier.cpp pier_groups): its stiffness E A / H, its modal mass and the
   // stiffness ratio kappa = 2 k_p l^3 / (pi^4 EI) must be finite and > 0 (pier_height = 1e-300 m
   // gave kappa = inf, a failed case).

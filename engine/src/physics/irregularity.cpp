@@ -21,12 +21,14 @@ using C = std::complex<double>;
   throw std::invalid_argument(field + " " + rule);
 }
 
-// Adaptive Gauss-Kronrod (61 points, bisection to depth 20) of g(u) over [a, b]; relative 1e-10.
+// Adaptive Gauss-Kronrod (61 points, bisection to depth 20) of g(u) over [a, b], to an absolute
+// error of tol (the error estimate of each bisection against tol scaled by its share of |g|).
 template <class F>
-double integrate(F g, double a, double b) {
+double integrate(F g, double a, double b, double tol, double l1) {
   using boost::math::quadrature::gauss_kronrod;
   double error = 0;
-  return gauss_kronrod<double, 61>::integrate(g, a, b, 20, 1e-10, &error);
+  const double rel = l1 > 0 ? std::min(1.0, tol / l1) : 1.0;
+  return gauss_kronrod<double, 61>::integrate(g, a, b, 20, rel, &error);
 }
 
 // Integral over the band of S(Omega) w(Omega) dOmega, in u = ln Omega (dOmega = Omega du). The band
@@ -41,14 +43,25 @@ double band_integral(const RoughnessSpectrum& psd, double l_a, F w) {
       if (c > lo) cuts.push_back(c);
   }
   cuts.push_back(hi);
+  auto g = [&](double u) {
+    const double Om = std::exp(u);
+    return psd.density(Om) * w(Om) * Om;
+  };
+  // The tolerance is relative to the whole band (1e-10 of the integral of |g|): a piece near a
+  // zero of the interference holds almost nothing, and a tolerance relative to the piece itself
+  // drove its bisection to the full depth there (minutes for bands of many pieces). A first
+  // 61-point estimate of every piece gives the band's integral of |g| and each piece's share.
+  using boost::math::quadrature::gauss_kronrod;
+  std::vector<double> l1(cuts.size() - 1, 0.0);
+  double total = 0;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    double error = 0;
+    gauss_kronrod<double, 61>::integrate(g, std::log(cuts[i]), std::log(cuts[i + 1]), 0, 0.0, &error, &l1[i]);
+    total += l1[i];
+  }
   double sum = 0;
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
-    sum += integrate(
-        [&](double u) {
-          const double Om = std::exp(u);
-          return psd.density(Om) * w(Om) * Om;
-        },
-        std::log(cuts[i]), std::log(cuts[i + 1]));
+    sum += integrate(g, std::log(cuts[i]), std::log(cuts[i + 1]), 1e-10 * total, l1[i]);
   return sum;
 }
 
