@@ -31,6 +31,7 @@
 #include "guideway/sha256.h"
 #include "param_yaml.h"
 #include "text_quote.h"
+#include "utf8.h"
 
 namespace guideway {
 
@@ -83,33 +84,7 @@ YAML::Mark mark_at(const std::string& text, std::size_t pos) {
   return m;
 }
 
-// Offset of the first byte that is not part of well-formed UTF-8 (RFC 3629: no overlongs, no
-// surrogates, at most U+10FFFF), or npos.
-std::size_t invalid_utf8(const std::string& t) {
-  const auto* b = reinterpret_cast<const unsigned char*>(t.data());
-  const std::size_t n = t.size();
-  for (std::size_t i = 0; i < n;) {
-    const unsigned c = b[i];
-    std::size_t len = 0;
-    unsigned lo = 0x80, hi = 0xBF;
-    if (c < 0x80) { ++i; continue; }
-    if (c >= 0xC2 && c <= 0xDF) len = 2;
-    else if (c == 0xE0) { len = 3; lo = 0xA0; }
-    else if (c >= 0xE1 && c <= 0xEC) len = 3;
-    else if (c == 0xED) { len = 3; hi = 0x9F; }
-    else if (c >= 0xEE && c <= 0xEF) len = 3;
-    else if (c == 0xF0) { len = 4; lo = 0x90; }
-    else if (c >= 0xF1 && c <= 0xF3) len = 4;
-    else if (c == 0xF4) { len = 4; hi = 0x8F; }
-    else return i;
-    if (i + len > n) return i;
-    if (b[i + 1] < lo || b[i + 1] > hi) return i;
-    for (std::size_t k = 2; k < len; ++k)
-      if (b[i + k] < 0x80 || b[i + k] > 0xBF) return i;
-    i += len;
-  }
-  return std::string::npos;
-}
+using detail::invalid_utf8;
 
 // Walks the YAML events once, without building nodes: counts documents and the number of nodes
 // the tree would have with every alias expanded, and stops as soon as that passes the limit (an

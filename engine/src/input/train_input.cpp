@@ -19,6 +19,7 @@
 
 #include "param_yaml.h"
 #include "train_yaml.h"
+#include "utf8.h"
 
 namespace guideway {
 
@@ -53,31 +54,7 @@ bool strict_number(const std::string& text, double& v, std::size_t& used) {
 
 // Offset of the first byte that is not well-formed UTF-8 (or a NUL), or npos: a train file's
 // names go into case ids, cubes and JSON, which hold UTF-8 text.
-std::size_t bad_text_byte(const std::string& t) {
-  const auto* b = reinterpret_cast<const unsigned char*>(t.data());
-  const std::size_t n = t.size();
-  for (std::size_t i = 0; i < n;) {
-    const unsigned c = b[i];
-    if (c == 0) return i;
-    if (c < 0x80) { ++i; continue; }
-    std::size_t len = 0;
-    unsigned lo = 0x80, hi = 0xBF;
-    if (c >= 0xC2 && c <= 0xDF) len = 2;
-    else if (c == 0xE0) { len = 3; lo = 0xA0; }
-    else if (c >= 0xE1 && c <= 0xEC) len = 3;
-    else if (c == 0xED) { len = 3; hi = 0x9F; }
-    else if (c >= 0xEE && c <= 0xEF) len = 3;
-    else if (c == 0xF0) { len = 4; lo = 0x90; }
-    else if (c >= 0xF1 && c <= 0xF3) len = 4;
-    else if (c == 0xF4) { len = 4; hi = 0x8F; }
-    else return i;
-    if (i + len > n || b[i + 1] < lo || b[i + 1] > hi) return i;
-    for (std::size_t k = 2; k < len; ++k)
-      if (b[i + k] < 0x80 || b[i + k] > 0xBF) return i;
-    i += len;
-  }
-  return std::string::npos;
-}
+std::size_t bad_text_byte(const std::string& t) { return detail::invalid_utf8(t, true); }
 
 // line:column (1-based) of byte `pos`.
 std::string line_column(const std::string& t, std::size_t pos) {
