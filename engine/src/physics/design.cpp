@@ -387,6 +387,16 @@ std::string too_deep_error(const DesignProblem& p, const DesignStep& st) {
          num(p.section.max_I()) + " m^4)";
 }
 
+// The outputs of a finished design at its step `st` (section, comfort, guideway, check speeds).
+void finish_design(const BeamModes& modes, const DesignProblem& p, const DesignStep& st, bool histories,
+                   DesignResult& res) {
+  section_outputs(p, st, res);
+  comfort_outputs(modes, p, res);
+  guideway_outputs(modes, p, st, histories, res);
+  check_speed_outputs(modes, p, res);
+  res.ok = true;
+}
+
 }  // namespace
 
 DesignResult design_guideway(const DesignProblem& p, bool histories) {
@@ -407,11 +417,7 @@ DesignResult design_guideway(const DesignProblem& p, bool histories) {
       res.error = "design_vc appendix-f: the design's own Vc = " + num(own) +
                   " lies outside the Appendix F tables (1/3 to 1); design_vc: exact designs it";
     } else {
-      section_outputs(p, st, res);
-      comfort_outputs(modes, p, res);
-      guideway_outputs(modes, p, st, histories, res);
-      check_speed_outputs(modes, p, res);
-      res.ok = true;
+      finish_design(modes, p, st, histories, res);
     }
     return res;
   }
@@ -443,11 +449,7 @@ DesignResult design_guideway(const DesignProblem& p, bool histories) {
                 " evaluations (last Vc " + num(root.root) + ")";
     return res;
   }
-  section_outputs(p, st, res);
-  comfort_outputs(modes, p, res);
-  guideway_outputs(modes, p, st, histories, res);
-  check_speed_outputs(modes, p, res);
-  res.ok = true;
+  finish_design(modes, p, st, histories, res);
   return res;
 }
 
