@@ -2,6 +2,9 @@
 // vehicles, converted to SI with exact unit factors (so the tests do not depend on units.cpp).
 #pragma once
 
+#include <cstddef>
+#include <string>
+
 #include "guideway/design_case.h"
 
 namespace guideway::testing {
@@ -34,6 +37,20 @@ inline DesignProblem table_4_3_problem() {
   p.xi_m = 0;
   p.section = SectionFamily::twin_i_beam();
   p.comfort = comfort_from_text("dot-tlv-1975");
+  return p;
+}
+
+// Row r of tests/data/report_tables_5_2_to_5_4.csv (a testing::read_csv table: weight_lb, pad_ft,
+// attach_ft, k, fv_hz, span_ft) as the Table 4.3 problem with that row's inputs.
+template <class Table>
+DesignProblem report_table_row_problem(const Table& t, std::size_t r) {
+  DesignProblem p = table_4_3_problem();
+  p.weight = t.number(r, "weight_lb") * kLbf;
+  p.pad_length = t.number(r, "pad_ft") * kFt;
+  p.attachment_length = t.number(r, "attach_ft") * kFt;
+  p.k = std::stoi(t.rows[r].at("k"));
+  p.fv = t.number(r, "fv_hz");
+  p.span_length = t.number(r, "span_ft") * kFt;
   return p;
 }
 

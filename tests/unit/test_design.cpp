@@ -95,13 +95,7 @@ TEST(Design, Tables52to54) {
   std::vector<std::string> stress_lines;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& row = t.rows[r];
-    DesignProblem p = testing::table_4_3_problem();
-    p.weight = t.number(r, "weight_lb") * kLbf;
-    p.pad_length = t.number(r, "pad_ft") * kFt;
-    p.attachment_length = t.number(r, "attach_ft") * kFt;
-    p.k = std::stoi(row.at("k"));
-    p.fv = t.number(r, "fv_hz");
-    p.span_length = t.number(r, "span_ft") * kFt;
+    DesignProblem p = testing::report_table_row_problem(t, r);
     const DesignResult d = design_guideway(p);
     ASSERT_TRUE(d.ok) << "row " << r << ": " << d.error;
     const double cy = d.concrete_per_length * 1609.344 / 0.764554857984;
@@ -218,13 +212,7 @@ TEST(Design, AppendixFProcedureRule) {
   };
   int cycles = 0;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    DesignProblem p = testing::table_4_3_problem();
-    p.weight = t.number(r, "weight_lb") * kLbf;
-    p.pad_length = t.number(r, "pad_ft") * kFt;
-    p.attachment_length = t.number(r, "attach_ft") * kFt;
-    p.k = std::stoi(t.rows[r].at("k"));
-    p.fv = t.number(r, "fv_hz");
-    p.span_length = t.number(r, "span_ft") * kFt;
+    DesignProblem p = testing::report_table_row_problem(t, r);
     p.design_vc = DesignVc::AppendixF;
     const DesignResult d = design_guideway(p);
     ASSERT_TRUE(d.ok) << "row " << r << ": " << d.error;

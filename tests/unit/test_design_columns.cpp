@@ -37,13 +37,7 @@ Columns tables_5_2_to_5_4() {
   c.names = {"EI_lb_in2", "area_in2", "height_ft", "f1_hz", "ls_over_ym", "cy_per_mile"};
   c.dev.resize(c.names.size());
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    DesignProblem p = testing::table_4_3_problem();
-    p.weight = t.number(r, "weight_lb") * kLbf;
-    p.pad_length = t.number(r, "pad_ft") * kFt;
-    p.attachment_length = t.number(r, "attach_ft") * kFt;
-    p.k = std::stoi(t.rows[r].at("k"));
-    p.fv = t.number(r, "fv_hz");
-    p.span_length = t.number(r, "span_ft") * kFt;
+    DesignProblem p = testing::report_table_row_problem(t, r);
     const DesignResult d = design_guideway(p);
     EXPECT_TRUE(d.ok) << "row " << r << ": " << d.error;
     const std::vector<double> mine = {d.EI / kLbIn2, d.area / (kIn * kIn), d.height / kFt, d.f1,
