@@ -30,6 +30,7 @@
 #include "guideway/errors.h"
 #include "guideway/sha256.h"
 #include "param_yaml.h"
+#include "bounded_file.h"
 #include "text_quote.h"
 #include "utf8.h"
 
@@ -1013,42 +1014,26 @@ Job parse_job(const std::string& yaml_text, const std::string& file_label, const
 
 Job load_job(const std::filesystem::path& path, const JobLimits& limits, BareNumbers bare) {
   const std::string name = path.string();
-  // Open without blocking (a FIFO would wait for a writer), then insist on a regular file of a
-  // bounded size: /dev/zero, a FIFO, a socket or a directory are refused at once.
-  const int fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) {
-    const int err = errno;
-    throw IoError("cannot read job file " + name + ": " +
-                  (err == ENOENT ? std::string("no such file") : std::strerror(err)));
+  // /dev/zero, a FIFO, a socket or a directory are refused at once (bounded_file.h).
+  detail::BoundedFile f = detail::read_bounded_file(name.c_str(), kMaxJobFileBytes);
+  using detail::FileProblem;
+  switch (f.problem) {
+    case FileProblem::None: break;
+    case FileProblem::Open:
+      throw IoError("cannot read job file " + name + ": " +
+                    (f.error == ENOENT ? std::string("no such file") : std::strerror(f.error)));
+    case FileProblem::Stat:
+    case FileProblem::Read: throw IoError("cannot read job file " + name + ": " + std::strerror(f.error));
+    case FileProblem::Directory: throw IoError("cannot read job file " + name + ": it is a directory");
+    case FileProblem::NotRegular:
+      throw IoError("cannot read job file " + name + ": not a regular file (a device, FIFO or "
+                    "socket); give the path of a YAML file");
+    case FileProblem::TooLarge:  // the job's problem (exit 2), not an input/output failure
+      throw UsageError("job file " + name + " is " + std::to_string(f.size) +
+                       " bytes; a job file is at most " + std::to_string(kMaxJobFileBytes) +
+                       " bytes (8 MiB): sweep with ranges or grids instead of long lists");
   }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) throw IoError("cannot read job file " + name + ": " + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) throw IoError("cannot read job file " + name + ": it is a directory");
-  if (!S_ISREG(st.st_mode))
-    throw IoError("cannot read job file " + name + ": not a regular file (a device, FIFO or "
-                  "socket); give the path of a YAML file");
-  // Too large is the job's problem (exit 2), not an input/output failure.
-  if (static_cast<std::uint64_t>(st.st_size) > kMaxJobFileBytes)
-    throw UsageError("job file " + name + " is " + std::to_string(st.st_size) +
-                     " bytes; a job file is at most " + std::to_string(kMaxJobFileBytes) +
-                     " bytes (8 MiB): sweep with ranges or grids instead of long lists");
-  std::string text;
-  text.resize(static_cast<std::size_t>(st.st_size));
-  std::size_t got = 0;
-  while (got < text.size()) {
-    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw IoError("cannot read job file " + name + ": " + std::strerror(errno));
-    }
-    if (n == 0) break;
-    got += static_cast<std::size_t>(n);
-  }
-  text.resize(got);
+  const std::string& text = f.text;
   return parse_job(text, name, limits, bare);
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "param_yaml.h"
+#include "bounded_file.h"
 #include "train_yaml.h"
 #include "utf8.h"
 
@@ -394,40 +395,23 @@ std::vector<FileCar> cars_from_csv(const std::string& text, BareNumbers bare,
 }
 
 std::string read_train_file(const std::filesystem::path& path, const std::string& shown) {
-  // As a job file (job.cpp load_job): open without blocking (a FIFO would wait for a writer),
-  // then insist on a regular file of a bounded size, read at most that much.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) {
-    const int err = errno;
-    throw std::invalid_argument("cannot read train file " + shown + ": " +
-                                (err == ENOENT ? std::string("no such file") : std::strerror(err)));
+  // As a job file (job.cpp load_job, bounded_file.h): without blocking, a regular file of a
+  // bounded size, read at most that much.
+  detail::BoundedFile f = detail::read_bounded_file(path.c_str(), kMaxTrainFileBytes);
+  const std::string cannot = "cannot read train file " + shown + ": ";
+  using detail::FileProblem;
+  switch (f.problem) {
+    case FileProblem::None: break;
+    case FileProblem::Open:
+      throw std::invalid_argument(cannot + (f.error == ENOENT ? std::string("no such file") : std::strerror(f.error)));
+    case FileProblem::Stat:
+    case FileProblem::Read: throw std::invalid_argument(cannot + std::strerror(f.error));
+    case FileProblem::Directory: throw std::invalid_argument(cannot + "it is a directory");
+    case FileProblem::NotRegular:
+      throw std::invalid_argument(cannot + "not a regular file (a device, FIFO or socket)");
+    case FileProblem::TooLarge: throw std::invalid_argument(cannot + "larger than 4 MiB");
   }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0)
-    throw std::invalid_argument("cannot read train file " + shown + ": " + std::strerror(errno));
-  if (S_ISDIR(st.st_mode))
-    throw std::invalid_argument("cannot read train file " + shown + ": it is a directory");
-  if (!S_ISREG(st.st_mode))
-    throw std::invalid_argument("cannot read train file " + shown + ": not a regular file (a "
-                                "device, FIFO or socket)");
-  if (static_cast<std::uintmax_t>(st.st_size) > kMaxTrainFileBytes)
-    throw std::invalid_argument("cannot read train file " + shown + ": larger than 4 MiB");
-  std::string text(static_cast<std::size_t>(st.st_size), '\0');
-  std::size_t got = 0;
-  while (got < text.size()) {
-    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw std::invalid_argument("cannot read train file " + shown + ": " + std::strerror(errno));
-    }
-    if (n == 0) break;
-    got += static_cast<std::size_t>(n);
-  }
-  text.resize(got);
+  std::string text = std::move(f.text);
   if (const std::size_t bad = bad_text_byte(text); bad != std::string::npos) {
     char buf[160];
     if (text[bad] == '\0')
