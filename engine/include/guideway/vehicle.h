@@ -11,6 +11,7 @@
 
 #include <complex>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace guideway {
@@ -52,5 +53,18 @@ HarmonicResponse harmonic_response(const VehicleParams& v, double Vc, double Ome
                                    std::optional<double> M, int k, const std::vector<double>& af,
                                    const std::vector<double>& bf, const std::vector<double>& ar,
                                    const std::vector<double>& br);
+
+// Moves the rms per harmonic, the peaks and the force variation of `h` into a result that names
+// them alike (PartialResult, TrainCarResult).
+template <class Result>
+void take_vehicle_response(HarmonicResponse& h, Result& r) {
+  r.rms_front = std::move(h.rms_front);
+  r.rms_rear = std::move(h.rms_rear);
+  r.peak_accel_front = h.peak_accel_front;
+  r.peak_accel_rear = h.peak_accel_rear;
+  r.peak_accel_front_g = h.peak_accel_front_g;
+  r.peak_accel_rear_g = h.peak_accel_rear_g;
+  r.force_variation = h.force_variation;
+}
 
 }  // namespace guideway

@@ -430,13 +430,7 @@ void vehicle_stage(const PartialProblem& p, long period, PartialResult& r) {
   r.has_mass_ratio = p.M.has_value();
   HarmonicResponse h = harmonic_response(p.vehicle, p.Vc, *p.Omega, p.M, p.k, r.af, r.bf, r.ar, r.br);
   r.freq_ratio = std::move(h.freq_ratio);
-  r.rms_front = std::move(h.rms_front);
-  r.rms_rear = std::move(h.rms_rear);
-  r.peak_accel_front = h.peak_accel_front;
-  r.peak_accel_rear = h.peak_accel_rear;
-  r.peak_accel_front_g = h.peak_accel_front_g;
-  r.peak_accel_rear_g = h.peak_accel_rear_g;
-  r.force_variation = h.force_variation;
+  take_vehicle_response(h, r);
   if (p.histories) {  // on the same front-position grid as the deflection histories
     r.accel_front = harmonic_series(h.accel_front, period);
     r.accel_rear = harmonic_series(h.accel_rear, period);

@@ -368,13 +368,7 @@ void car_fourier(const CarDeflections& d, int H, int k, TrainCarResult& r) {
 void car_vehicle(const TrainPassageProblem& p, TrainCarResult& r) {
   r.has_vehicle = true;
   HarmonicResponse h = harmonic_response(p.vehicle, p.Vc, *p.Omega, p.M, p.k, r.af, r.bf, r.ar, r.br);
-  r.rms_front = std::move(h.rms_front);
-  r.rms_rear = std::move(h.rms_rear);
-  r.peak_accel_front = h.peak_accel_front;
-  r.peak_accel_rear = h.peak_accel_rear;
-  r.peak_accel_front_g = h.peak_accel_front_g;
-  r.peak_accel_rear_g = h.peak_accel_rear_g;
-  r.force_variation = h.force_variation;
+  take_vehicle_response(h, r);
 }
 
 }  // namespace
