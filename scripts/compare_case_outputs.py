@@ -34,7 +34,7 @@ CASES = [
     ["k=2", 'pier_height="40 ft"', "xi_m=0.02"] + DESIGN,
     ["k=3", 'modes_up_to="30 Hz"'] + DESIGN,
     ["k=3", "cars=3", 'car_spacing="150 ft"'] + DESIGN,
-    ["k=2", "cars=2", 'car_spacing="120 ft"', "xi_m=0.02", 'pier_height="20 ft"'] + DESIGN,
+    ["solver=coupled", "k=2", "cars=2", 'car_spacing="120 ft"', "xi_m=0.02", 'pier_height="20 ft"'] + DESIGN,
     ["k=1", "train=HSLM-A4", "xi_m=0.01"] + HSLM, ["k=2", "train=HSLM-A1"] + HSLM,
     # The fully coupled solver shares the field, the free vibration and the sampler.
     ["solver=coupled", "k=3"] + REF, ["solver=coupled", "k=2", "xi_m=0.02", "camber=0.1"] + REF,

@@ -238,10 +238,6 @@ py::dict params_to_python(const ParamSet& params) {
   return out;
 }
 
-const char* status_name(CaseStatus s) {
-  return s == CaseStatus::Done ? "done" : s == CaseStatus::Failed ? "failed" : "pending";
-}
-
 void set_attr(PyObject* o, const char* name, PyObject* value) {
   if (PyObject_SetAttrString(o, name, value) != 0) throw py::error_already_set();
 }

@@ -310,7 +310,7 @@ TEST(ModeCutoff, CountsModesUpToTheCodesLimit) {
 // = pi^4 / 96 y* (the modal series with 9 modes to 5e-4).
 TEST(DynamicFactor, TendsToOneInTheQuasiStaticLimit) {
   for (const int k : {1, 3}) {
-    for (const auto [Vc, tol] : {std::pair{0.005, 0.01}, std::pair{0.05, 0.05}}) {
+    for (const auto& [Vc, tol] : {std::pair{0.005, 0.01}, std::pair{0.05, 0.05}}) {
       PartialProblem p = point_force(k, 3 * k, Vc, 0.05);
       p.La = 0.3;
       p.Lp = 0.1;

@@ -364,21 +364,25 @@ TEST(Catalogue, DefaultsObeyTheirRulesAndAreDocumented) {
       EXPECT_NO_THROW(check_parameter(p, *p.default_value)) << p.name;
       EXPECT_NE(p.doc_line().find("(default " + p.default_text + ")"), std::string::npos) << p.name;
     }
-    if (p.default_when == DefaultWhen::Never) EXPECT_FALSE(p.default_value.has_value()) << p.name;
+    if (p.default_when == DefaultWhen::Never) {
+      EXPECT_FALSE(p.default_value.has_value()) << p.name;
+    }
     EXPECT_EQ(p.description.find("default 0.05"), std::string::npos) << "default text duplicated in " << p.name;
   }
   // complete_parameters fills exactly the catalogue's defaults (contract.md "Parameter names").
   const ParamSet r = complete_parameters("response", "partial", set({{"Vc", 1.0}}));
   for (const ParamInfo& p : parameter_catalogue())
     if (p.default_value && (p.studies & kResponse) &&
-        (p.default_when == DefaultWhen::Always || p.default_when == DefaultWhen::Response))
+        (p.default_when == DefaultWhen::Always || p.default_when == DefaultWhen::Response)) {
       EXPECT_EQ(canonical_text(r.at(p.name)), canonical_text(*p.default_value)) << p.name;
+    }
   const ParamSet d = complete_parameters(
       "design", "partial",
       set({{"weight", 355857.7}, {"speed", 67.056}, {"span_length", 30.48}, {"fv", 2.0}}));
   for (const ParamInfo& p : parameter_catalogue())
-    if (p.default_value && (p.studies & kDesign) && p.default_when != DefaultWhen::Response)
+    if (p.default_value && (p.studies & kDesign) && p.default_when != DefaultWhen::Response) {
       EXPECT_EQ(canonical_text(d.at(p.name)), canonical_text(*p.default_value)) << p.name;
+    }
 }
 
 // Messages print whole numbers as integers (issue 10: "k must be >= 1, got 0.000000").
