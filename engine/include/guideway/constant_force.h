@@ -44,6 +44,8 @@ struct PartialProblem : Passage {
   // Envelopes along the unit and support reactions (modal_field.h), at `stations` per span.
   bool field = false;
   int stations = 20;
+  // Which optional parts of the field to compute (modal_field.h FieldParts; default: all).
+  FieldParts field_parts;
   // Pier model (pier.h, docs/piers.md): every support's reaction history over the passage and
   // the free vibration after it (mode acceleration, modal_field.h) drives its pier; the pier
   // motions and their effect on the vehicle (added to the profile under the pads) are reported.

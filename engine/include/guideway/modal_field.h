@@ -164,8 +164,21 @@ struct FieldSamples {
 // (point-major, n x (k+1), in W, upward on the beam); needs samples.reactions_qs.
 std::vector<double> support_reactions(const ModalField& field, const FieldSamples& samples);
 
+// The optional parts of the field (issue 10 speed target): the envelopes of deflection and moment
+// and the support reactions are always computed; the quasi-static response (phi_dyn,
+// phi_dyn_moment) and the deck acceleration only when asked (study.cpp field_parts_asked: when one
+// of their outputs is requested, or no output list is given). A part not computed is absent from
+// FieldResult (has_quasi_static / has_deck_accel false) and its outputs from the case; the parts
+// computed are the same numbers bit for bit whichever others are.
+struct FieldParts {
+  bool quasi_static = true;  // phi_dyn, phi_dyn_moment (deflection_static_max, moment_static_max)
+  bool deck_accel = true;    // accel_max, accel_midspan, deck_accel_max, x_deck_accel_max
+};
+
 // Envelopes along the unit and support reactions over one passage and the free vibration after it.
 struct FieldResult {
+  bool has_quasi_static = true;  // FieldParts::quasi_static: else the quasi-static values are NaN
+  bool has_deck_accel = true;    // FieldParts::deck_accel: else the acceleration vectors are empty
   std::vector<double> x_station;
   std::vector<double> deflection_max, deflection_min;  // y*, upward positive
   std::vector<double> moment_max, moment_min;          // 2 W l_s / pi^2, sagging positive
@@ -194,7 +207,7 @@ struct FieldResult {
 class FieldEnvelope {
  public:
   // xi: the modal damping ratio (the modal equation's, for the accelerations from velocities).
-  explicit FieldEnvelope(const ModalField& field, double xi = 0.0);
+  explicit FieldEnvelope(const ModalField& field, double xi = 0.0, FieldParts parts = {});
   void add(const FieldSamples& samples);
   // Without velocities (older callers): no deck acceleration (it comes out NaN).
   void add_samples(const double* alpha, const double* force, const double* reactions_qs, long n);
@@ -206,9 +219,11 @@ class FieldEnvelope {
  private:
   const ModalField& field_;
   double xi_ = 0;
+  FieldParts parts_;
   bool accel_complete_ = true;  // every passage sample carried velocities or accelerations
   Eigen::MatrixXd P_;     // [deflection; moment] at the stations (2S x modes)
-  Eigen::MatrixXd Dacc_;  // deflection at the stations and the mid-spans (S + k x modes)
+  Eigen::MatrixXd Dacc_;  // deflection at the stations and the mid-spans (S + k x modes; no rows
+                          // without FieldParts::deck_accel)
   std::vector<double> pmax_, pmin_;  // extremes of P_ rows: deflection 0..S-1, moment S..2S-1
   std::vector<double> amax_, amin_;  // deck acceleration, rows of Dacc_
   std::vector<double> qmax_, qmin_;  // quasi-static extremes of P_ rows

@@ -280,6 +280,11 @@ void put_field(CaseResult& r, const Result& s, std::optional<double> y_star,
   if (y_star)
     for (std::size_t i = 0; i < mid.size(); ++i) mid[i] = s.Ym_span[i] * *y_star;
   r.outputs["deflection_midspan"] = mid;
+  if (f.has_quasi_static) {  // FieldParts: absent when not asked
+    put(r, "phi_dyn", f.phi_dyn);
+    put(r, "phi_dyn_moment", f.phi_dyn_moment);
+  }
+  if (!f.has_deck_accel) return;
   // Deck acceleration: omega*^2 y* -> m/s^2 and g; NaN without the dimensional scale.
   const bool si = deck_accel.has_value() && !std::isnan(f.deck_accel_max);
   const double to_si = si ? *deck_accel : kNaN, to_g = si ? *deck_accel / kStandardGravity : kNaN;
@@ -301,8 +306,6 @@ void put_field(CaseResult& r, const Result& s, std::optional<double> y_star,
   r.outputs["deck_accel_envelope"] = env;
   r.outputs["deck_accel_envelope_g"] = env_g;
   put(r, "x_deck_accel_max", f.x_deck_accel_max);
-  put(r, "phi_dyn", f.phi_dyn);
-  put(r, "phi_dyn_moment", f.phi_dyn_moment);
 }
 
 void put_partial(CaseResult& r, const PartialResult& s) {
@@ -1189,18 +1192,46 @@ CaseResult run_train(const PartialProblem& q, const ParamSet& p) {
 }
 
 // The outputs that need the field along the unit (modal_field.h): without one of them among the
-// requested outputs the field is not computed (its outputs are then absent from the case).
+// requested outputs the field is not computed (its outputs are then absent from the case). Of the
+// field, the envelopes and reactions are always computed with it; the quasi-static response only
+// for phi_dyn / phi_dyn_moment and the deck acceleration only for the deck_accel_* outputs
+// (FieldParts; the partially coupled solver for one vehicle; trains and the coupled solver compute
+// every part). No output list: everything.
+const std::set<std::string, std::less<>>& quasi_static_outputs() {
+  static const std::set<std::string, std::less<>> names{"phi_dyn", "phi_dyn_moment"};
+  return names;
+}
+const std::set<std::string, std::less<>>& deck_accel_outputs() {
+  static const std::set<std::string, std::less<>> names{
+      "deck_accel_max",    "deck_accel_midspan",  "deck_accel_max_g",      "deck_accel_midspan_g",
+      "x_deck_accel_max",  "deck_accel_envelope", "deck_accel_envelope_g", "deck_accel_ok"};
+  return names;
+}
+
 bool field_asked(const CaseSpec& spec) {
   static const std::set<std::string, std::less<>> field_outputs{
       "x_station", "deflection_envelope_max", "deflection_envelope_min", "moment_envelope_max",
       "moment_envelope_min", "M_sag_max", "x_sag_max", "M_hog_max", "x_hog_max", "reaction_max",
-      "reaction_factor", "deflection_max", "deflection_midspan", "deck_accel_max",
-      "deck_accel_midspan", "deck_accel_max_g", "deck_accel_midspan_g", "x_deck_accel_max",
-      "deck_accel_envelope", "deck_accel_envelope_g", "phi_dyn", "phi_dyn_moment"};
+      "reaction_factor", "deflection_max", "deflection_midspan"};
   if (spec.outputs.empty()) return true;
   for (const std::string& name : spec.outputs)
-    if (field_outputs.count(name) > 0) return true;
+    if (field_outputs.count(name) > 0 || quasi_static_outputs().count(name) > 0 ||
+        deck_accel_outputs().count(name) > 0)
+      return true;
   return false;
+}
+
+FieldParts field_parts_asked(const CaseSpec& spec) {
+  FieldParts parts;
+  if (spec.outputs.empty()) return parts;
+  auto any_of = [&](const std::set<std::string, std::less<>>& names) {
+    for (const std::string& name : spec.outputs)
+      if (names.count(name) > 0) return true;
+    return false;
+  };
+  parts.quasi_static = any_of(quasi_static_outputs());
+  parts.deck_accel = any_of(deck_accel_outputs());
+  return parts;
 }
 
 // modes_up_to: the mode count by frequency (EN 1990 A2 / EN 1991-2 6.4.6.3.3): every mode up to
@@ -1261,6 +1292,7 @@ CaseResult run_response(const CaseSpec& spec, const ParamSet& p) {
   PartialProblem q = response_problem(p);
   q.histories = spec.histories;
   q.field = field_asked(spec);
+  q.field_parts = field_parts_asked(spec);
   apply_mode_cutoff(spec, p, q);
   CaseResult r = solve_response(spec, p, q);
   put(r, "modes_used", q.mode_count());

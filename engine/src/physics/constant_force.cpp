@@ -244,7 +244,7 @@ FieldResult field_stage(const BeamModes& modes, const PartialProblem& p, const M
     beam.add_pad_reactions(s, p.Lp, 0.5, R);         // front pad, W/2
     beam.add_pad_reactions(s - p.La, p.Lp, 0.5, R);  // rear pad, W/2
   }
-  FieldEnvelope env(field, p.xi_m);
+  FieldEnvelope env(field, p.xi_m, p.field_parts);
   FieldSamples samples;  // the uniform grid, then the exit point (off it: its own run)
   samples.alpha = hist.alpha.data();
   samples.force = hist.force.data();

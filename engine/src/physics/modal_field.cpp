@@ -618,14 +618,19 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
 }
 }  // namespace
 
-FieldEnvelope::FieldEnvelope(const ModalField& field, double xi) : field_(field), xi_(xi) {
+FieldEnvelope::FieldEnvelope(const ModalField& field, double xi, FieldParts parts)
+    : field_(field), xi_(xi), parts_(parts) {
   const long S = static_cast<long>(field.stations().size()), J = field.spans() + 1;
   const int nm = field.modes();
   const double inf = std::numeric_limits<double>::infinity();
   P_.resize(2 * S, nm);
   P_ << field.deflection(), field.moment();
-  Dacc_.resize(S + field.spans(), nm);
-  Dacc_ << field.deflection(), field.midspan();
+  if (parts_.deck_accel) {
+    Dacc_.resize(S + field.spans(), nm);
+    Dacc_ << field.deflection(), field.midspan();
+  } else {
+    Dacc_.resize(0, nm);  // free_vibration_extremes skips a matrix without rows
+  }
   pmax_.assign(static_cast<std::size_t>(2 * S), -inf);
   pmin_.assign(static_cast<std::size_t>(2 * S), inf);
   qmax_ = pmax_;
@@ -656,27 +661,31 @@ void FieldEnvelope::add(const FieldSamples& s) {
   const std::vector<double>& w = field_.omega();
   // Deflection and moment at the stations.
   scan_extremes(P_, s.alpha, n, pmax_.data(), pmin_.data(), true, work_);
-  // The quasi-static response of the same loads: a_m = F_m / w_m^2.
-  fw_.resize(static_cast<std::size_t>(n) * nm);
-  for (long i = 0; i < n; ++i)
-    for (int m = 0; m < nm; ++m) {
-      const std::size_t o = static_cast<std::size_t>(i) * nm + m;
-      fw_[o] = s.force[o] / (w[m] * w[m]);
-    }
-  scan_extremes(P_, fw_.data(), n, qmax_.data(), qmin_.data(), true, work_);
-  // Deck acceleration from the modal equation (or as given).
-  const double* acc = s.accel;
-  if (!acc && s.velocity) {
-    acc_.resize(fw_.size());
-    modal_accelerations(w, xi_, s.alpha, s.velocity, s.force, n, acc_.data());
-    acc = acc_.data();
+  // The quasi-static response of the same loads: a_m = F_m / w_m^2 (also the reactions').
+  if (parts_.quasi_static || s.reactions_qs) {
+    fw_.resize(static_cast<std::size_t>(n) * nm);
+    for (long i = 0; i < n; ++i)
+      for (int m = 0; m < nm; ++m) {
+        const std::size_t o = static_cast<std::size_t>(i) * nm + m;
+        fw_[o] = s.force[o] / (w[m] * w[m]);
+      }
   }
-  if (acc) {
-    // Unrefined: the acceleration jumps where a load's modal force does (a parabola through a
-    // jump would overshoot); the passage step must resolve the fastest mode (docs/solvers.md).
-    scan_extremes(Dacc_, acc, n, amax_.data(), amin_.data(), false, work_);
-  } else {
-    accel_complete_ = false;
+  if (parts_.quasi_static) scan_extremes(P_, fw_.data(), n, qmax_.data(), qmin_.data(), true, work_);
+  // Deck acceleration from the modal equation (or as given), when asked.
+  if (parts_.deck_accel) {
+    const double* acc = s.accel;
+    if (!acc && s.velocity) {
+      acc_.resize(static_cast<std::size_t>(n) * nm);
+      modal_accelerations(w, xi_, s.alpha, s.velocity, s.force, n, acc_.data());
+      acc = acc_.data();
+    }
+    if (acc) {
+      // Unrefined: the acceleration jumps where a load's modal force does (a parabola through a
+      // jump would overshoot); the passage step must resolve the fastest mode (docs/solvers.md).
+      scan_extremes(Dacc_, acc, n, amax_.data(), amin_.data(), false, work_);
+    } else {
+      accel_complete_ = false;
+    }
   }
   // Reactions by mode acceleration: exact quasi-static reactions plus the modal dynamic
   // remainder sum_m r_jm (a_m - F_m / w_m^2). Unrefined: a point load crossing a support puts a
@@ -755,8 +764,12 @@ FieldResult FieldEnvelope::result() const {
     r.moment_static_max = std::max({r.moment_static_max, qmax_[S + i], -qmin_[S + i]});
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.has_quasi_static = parts_.quasi_static;
+  if (!parts_.quasi_static) r.deflection_static_max = r.moment_static_max = nan;
   r.phi_dyn = r.deflection_static_max > 0 ? r.deflection_dynamic_max / r.deflection_static_max : nan;
   r.phi_dyn_moment = r.moment_static_max > 0 ? r.moment_dynamic_max / r.moment_static_max : nan;
+  r.has_deck_accel = parts_.deck_accel;
+  if (!parts_.deck_accel) return r;
   // Deck acceleration: largest |y''| at the stations and at the mid-spans.
   const std::size_t nspan = static_cast<std::size_t>(field_.spans());
   r.accel_max.assign(S, nan);
