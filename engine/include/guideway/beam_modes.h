@@ -89,17 +89,22 @@ class ShapeSampler {
  private:
   void enter_span();  // the span's coefficients and the exact basis at x
   void update_outputs();
+  template <bool Shape, bool Integral>
+  void advance();  // one step within the span: the recurrences and the outputs in one pass
   const BeamModes& modes_;
   Outputs outputs_;
   int nm_, k_;
   double x0_, dx_, x_ = 0;
   long index_ = -1;
   int span_ = -2;  // span index of x (-1 before the unit, k after it)
-  // Per mode m, flat [4 m + q]: the basis b(xi) at x, the step factors (cos L dx, sin L dx,
-  // e^{L dx}, e^{-L dx}) and the current span's coefficients; per mode: L, e^{-L}, and the
-  // antiderivative at the current span's start.
-  std::vector<double> basis_, step_, coef_;
-  std::vector<double> lambda_, exp_neg_lambda_, start_;
+  // Structure of arrays, component q of mode m at data_[q nm + m] (the loop over the modes
+  // vectorizes): the basis b(xi) at x (sin L xi, cos L xi, e^{L (xi - 1)}, e^{-L xi}), the step
+  // factors (cos L dx, sin L dx, e^{L dx}, e^{-L dx}), the current span's coefficients, the
+  // antiderivative at the span's start, L and e^{-L}.
+  enum Slot : int { kBasis = 0, kStep = 4, kCoef = 8, kStart = 12, kLambda = 13, kExpNegLambda = 14, kSlots = 15 };
+  double* slot(int q) { return data_.data() + static_cast<std::size_t>(q) * static_cast<std::size_t>(nm_); }
+  const double* slot(int q) const { return data_.data() + static_cast<std::size_t>(q) * static_cast<std::size_t>(nm_); }
+  std::vector<double> data_;
   std::vector<double> shape_, integral_;
 };
 

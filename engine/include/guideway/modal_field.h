@@ -35,7 +35,9 @@
 #include <Eigen/Dense>
 #include <array>
 #include <complex>
+#include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -203,6 +205,29 @@ struct FieldResult {
   double phi_dyn_moment = std::numeric_limits<double>::quiet_NaN();  // max |M| / max |M_qs|
 };
 
+// Scratch memory of the extremes scan (modal_field.cpp), reused across calls and never zeroed
+// (every element is written before it is read; zeroing large buffers costs as much as a scan).
+class ScanScratch {
+ public:
+  double* doubles(std::size_t n) { return grow(d_, dn_, n); }
+  long* longs(std::size_t n) { return grow(l_, ln_, n); }
+  std::uint64_t* words(std::size_t n) { return grow(w_, wn_, n); }
+
+ private:
+  template <class T>
+  static T* grow(std::unique_ptr<T[]>& p, std::size_t& size, std::size_t n) {
+    if (n > size) {
+      p.reset(new T[n]);
+      size = n;
+    }
+    return p.get();
+  }
+  std::unique_ptr<double[]> d_;
+  std::unique_ptr<long[]> l_;
+  std::unique_ptr<std::uint64_t[]> w_;
+  std::size_t dn_ = 0, ln_ = 0, wn_ = 0;
+};
+
 // Accumulates the field over passage samples and the free vibration.
 class FieldEnvelope {
  public:
@@ -228,7 +253,8 @@ class FieldEnvelope {
   std::vector<double> amax_, amin_;  // deck acceleration, rows of Dacc_
   std::vector<double> qmax_, qmin_;  // quasi-static extremes of P_ rows
   std::vector<double> rmax_, rmin_, rstatic_;
-  std::vector<double> work_, acc_, fw_;  // buffers reused across calls
+  std::vector<double> acc_, fw_;  // buffers reused across calls
+  ScanScratch scratch_;
   std::vector<long> imx_, imn_;
 };
 

@@ -250,23 +250,18 @@ double BeamModes::pad_average(int m, double Xc, double Lp) const {
 ShapeSampler::ShapeSampler(const BeamModes& modes, double x0, double dx, Outputs outputs)
     : modes_(modes), outputs_(outputs), nm_(modes.size()), k_(modes.spans()), x0_(x0), dx_(dx) {
   const std::size_t n = static_cast<std::size_t>(nm_);
-  basis_.assign(4 * n, 0.0);
-  step_.resize(4 * n);
-  coef_.assign(4 * n, 0.0);
-  lambda_.resize(n);
-  exp_neg_lambda_.resize(n);
-  start_.assign(n, 0.0);
+  data_.assign(kSlots * n, 0.0);
   shape_.assign(n, 0.0);
   integral_.assign(n, 0.0);
-  for (std::size_t m = 0; m < n; ++m) {
-    const BeamMode& mode = modes.mode(static_cast<int>(m));
+  for (int m = 0; m < nm_; ++m) {
+    const BeamMode& mode = modes.mode(m);
     const double l = mode.lambda;
-    lambda_[m] = l;
-    exp_neg_lambda_[m] = mode.exp_neg_lambda;
-    step_[4 * m] = std::cos(l * dx);
-    step_[4 * m + 1] = std::sin(l * dx);
-    step_[4 * m + 2] = std::exp(l * dx);
-    step_[4 * m + 3] = std::exp(-l * dx);
+    slot(kLambda)[m] = l;
+    slot(kExpNegLambda)[m] = mode.exp_neg_lambda;
+    slot(kStep)[m] = std::cos(l * dx);
+    slot(kStep + 1)[m] = std::sin(l * dx);
+    slot(kStep + 2)[m] = std::exp(l * dx);
+    slot(kStep + 3)[m] = std::exp(-l * dx);
   }
 }
 
@@ -274,7 +269,7 @@ void ShapeSampler::seek(long n) {
   const double x = x0_ + static_cast<double>(n) * dx_;
   // floor(x) for 0 <= x < k (truncation is floor there), -1 before the unit, k after it.
   const int span = x < 0 ? -1 : (x >= k_ ? k_ : static_cast<int>(x));
-  const bool advance = (n == index_ + 1) && span == span_;
+  const bool advance_step = (n == index_ + 1) && span == span_;
   index_ = n;
   x_ = x;
   const bool entered = span != span_;
@@ -287,21 +282,53 @@ void ShapeSampler::seek(long n) {
       }
     return;
   }
-  if (advance) {
-    double* b = basis_.data();
-    const double* s = step_.data();
-    for (int m = 0; m < nm_; ++m, b += 4, s += 4) {
-      const double sn = b[0] * s[0] + b[1] * s[1];
-      const double cs = b[1] * s[0] - b[0] * s[1];
-      b[0] = sn;
-      b[1] = cs;
-      b[2] = b[2] * s[2];
-      b[3] = b[3] * s[3];
-    }
-  } else {
+  if (!advance_step) {
     enter_span();
+    update_outputs();
+    return;
   }
-  update_outputs();
+  switch (outputs_) {
+    case kShape: advance<true, false>(); break;
+    case kIntegral: advance<false, true>(); break;
+    default: advance<true, true>(); break;
+  }
+}
+
+// The rotation / scaling recurrences and the outputs, mode by mode (the expressions of
+// update_outputs, in their order: the same doubles, also when the loop is vectorized).
+template <bool Shape, bool Integral>
+void ShapeSampler::advance() {
+  double* __restrict b0 = slot(kBasis);
+  double* __restrict b1 = slot(kBasis + 1);
+  double* __restrict b2 = slot(kBasis + 2);
+  double* __restrict b3 = slot(kBasis + 3);
+  const double* __restrict s0 = slot(kStep);
+  const double* __restrict s1 = slot(kStep + 1);
+  const double* __restrict s2 = slot(kStep + 2);
+  const double* __restrict s3 = slot(kStep + 3);
+  const double* __restrict c0 = slot(kCoef);
+  const double* __restrict c1 = slot(kCoef + 1);
+  const double* __restrict c2 = slot(kCoef + 2);
+  const double* __restrict c3 = slot(kCoef + 3);
+  const double* __restrict start = slot(kStart);
+  const double* __restrict lambda = slot(kLambda);
+  const double* __restrict enl = slot(kExpNegLambda);
+  double* __restrict shape = shape_.data();
+  double* __restrict integral = integral_.data();
+  const int nm = nm_;
+  for (int m = 0; m < nm; ++m) {
+    const double sn = b0[m] * s0[m] + b1[m] * s1[m];
+    const double cs = b1[m] * s0[m] - b0[m] * s1[m];
+    const double e1 = b2[m] * s2[m];
+    const double e2 = b3[m] * s3[m];
+    b0[m] = sn;
+    b1[m] = cs;
+    b2[m] = e1;
+    b3[m] = e2;
+    if constexpr (Shape) shape[m] = c0[m] * sn + c1[m] * cs + c2[m] * e1 + c3[m] * e2;
+    if constexpr (Integral)
+      integral[m] = start[m] + (c0[m] * (1.0 - cs) + c1[m] * sn + c2[m] * (e1 - enl[m]) + c3[m] * (1.0 - e2)) / lambda[m];
+  }
 }
 
 void ShapeSampler::enter_span() {
@@ -311,29 +338,24 @@ void ShapeSampler::enter_span() {
     const std::array<double, 4> b = basis(mode.lambda, xi);
     const std::array<double, 4>& c = mode.coef[static_cast<std::size_t>(span_)];
     for (int q = 0; q < 4; ++q) {
-      basis_[static_cast<std::size_t>(4 * m + q)] = b[q];
-      coef_[static_cast<std::size_t>(4 * m + q)] = c[q];
+      slot(kBasis + q)[m] = b[q];
+      slot(kCoef + q)[m] = c[q];
     }
-    start_[static_cast<std::size_t>(m)] = mode.integral_start[static_cast<std::size_t>(span_)];
+    slot(kStart)[m] = mode.integral_start[static_cast<std::size_t>(span_)];
   }
 }
 
 void ShapeSampler::update_outputs() {
   // The expressions of dot() and span_integral(), in their order.
-  const double* b = basis_.data();
-  const double* c = coef_.data();
-  if (outputs_ & kShape)
-    for (int m = 0; m < nm_; ++m)
-      shape_[m] = c[4 * m] * b[4 * m] + c[4 * m + 1] * b[4 * m + 1] + c[4 * m + 2] * b[4 * m + 2] +
-                  c[4 * m + 3] * b[4 * m + 3];
-  if (outputs_ & kIntegral)
-    for (int m = 0; m < nm_; ++m) {
-      const double* bm = b + 4 * m;
-      const double* cm = c + 4 * m;
-      integral_[m] = start_[m] + (cm[0] * (1.0 - bm[1]) + cm[1] * bm[0] + cm[2] * (bm[2] - exp_neg_lambda_[m]) +
-                                  cm[3] * (1.0 - bm[3])) /
-                                     lambda_[m];
-    }
+  for (int m = 0; m < nm_; ++m) {
+    const double b[4] = {slot(kBasis)[m], slot(kBasis + 1)[m], slot(kBasis + 2)[m], slot(kBasis + 3)[m]};
+    const double c[4] = {slot(kCoef)[m], slot(kCoef + 1)[m], slot(kCoef + 2)[m], slot(kCoef + 3)[m]};
+    if (outputs_ & kShape) shape_[m] = c[0] * b[0] + c[1] * b[1] + c[2] * b[2] + c[3] * b[3];
+    if (outputs_ & kIntegral)
+      integral_[m] = slot(kStart)[m] + (c[0] * (1.0 - b[1]) + c[1] * b[0] + c[2] * (b[2] - slot(kExpNegLambda)[m]) +
+                                        c[3] * (1.0 - b[3])) /
+                                           slot(kLambda)[m];
+  }
 }
 
 }  // namespace guideway

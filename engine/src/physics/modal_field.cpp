@@ -274,7 +274,13 @@ void signed_peaks(const double* v, long n, long stride, double& vmax, double& vm
 
 namespace {
 void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vmax, double* vmin,
-                   bool refined, std::vector<double>& work);
+                   bool refined, ScanScratch& scratch);
+// The same with a vector as the caller's buffer (unused: the scan's scratch is its own, not zeroed).
+void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vmax, double* vmin,
+                   bool refined, std::vector<double>& /*work*/) {
+  ScanScratch scratch;
+  scan_extremes(C, X, n, vmax, vmin, refined, scratch);
+}
 }  // namespace
 
 void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, double duration,
@@ -435,6 +441,18 @@ void running_extremes(const double* y, long R, double at, double* hi, double* lo
   }
 }
 
+// out_r = sum_m C(r, m) x_m for every row r, in the order of the modes (C column-major, R rows).
+void column_values(const double* __restrict c, long R, long nm, const double* __restrict x,
+                   double* __restrict out) {
+  const double x0 = x[0];
+  for (long r = 0; r < R; ++r) out[r] = c[r] * x0;
+  for (long m = 1; m < nm; ++m) {
+    const double xm = x[m];
+    const double* __restrict cm = c + m * R;
+    for (long r = 0; r < R; ++r) out[r] += cm[r] * xm;
+  }
+}
+
 // Bit r of mask: y_r > above_r or y_r < below_r.
 void flag_outside(const double* y, long R, const double* above, const double* below, std::uint64_t* mask) {
   for (long w = 0; w * 64 < R; ++w) {
@@ -455,7 +473,7 @@ void flag_outside(const double* y, long R, const double* above, const double* be
 }
 
 void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vmax, double* vmin,
-                   bool refined, std::vector<double>& work) {
+                   bool refined, ScanScratch& scratch) {
   const long R = C.rows(), nm = C.cols();
   if (n <= 0 || R == 0) return;
   const double* c = C.data();
@@ -465,22 +483,13 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
     for (long m = 1; m < nm; ++m) v += c[m * R + r] * x[m];
     return v;
   };
-  auto column = [&](long col, double* out) {
-    const double* x = X + col * nm;
-    for (long r = 0; r < R; ++r) out[r] = c[r] * x[0];
-    for (long m = 1; m < nm; ++m) {
-      const double xm = x[m];
-      const double* cm = c + m * R;
-      for (long r = 0; r < R; ++r) out[r] += cm[r] * xm;
-    }
-  };
+  auto column = [&](long col, double* out) { column_values(c, R, nm, X + col * nm, out); };
   auto refine = [&](long r, long i, double y1) {
     if (!refined || i <= 0 || i >= n - 1) return y1;
     const double y0 = value(r, i - 1), y2 = value(r, i + 1);
     const double curv = y0 - 2.0 * y1 + y2;
     return curv != 0 ? y1 - (y0 - y2) * (y0 - y2) / (8.0 * curv) : y1;
   };
-  std::vector<long> ihi(static_cast<std::size_t>(R), 0), ilo(ihi);
   if (R <= kDenseRows || n <= 2 * kStride) {
     // Every sample, row by row.
     for (long r = 0; r < R; ++r) {
@@ -499,8 +508,9 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
   // Coarse columns 0, s, 2s, ... and the last one; stretch j runs from col(j) to col(j + 1).
   const long nc = (n - 1 + kStride - 1) / kStride + 1, ns = nc - 1, words = (R + 63) / 64;
   auto col = [&](long j) { return std::min(j * kStride, n - 1); };
-  work.resize(static_cast<std::size_t>(R * nc + 13 * R + 2 * nm * ns + 3 * nm));
-  double* Yc = work.data();  // [j * R + r]
+  double* Yc = scratch.doubles(static_cast<std::size_t>(R * nc + 13 * R + 2 * nm * ns + 3 * nm));  // [j * R + r]
+  long* ihi = scratch.longs(static_cast<std::size_t>(2 * R));  // per row: the first largest / smallest sample
+  long* ilo = ihi + R;
   double* hi = Yc + R * nc;  // per row: the largest / smallest sample so far
   double* lo = hi + R;
   double* D1 = lo + R;  // per row: bounds over the whole series
@@ -555,8 +565,8 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
   std::fill(ihc, ilc + R, 0.0);
   for (long j = 1; j < nc; ++j) running_extremes(Yc + j * R, R, static_cast<double>(col(j)), hi, lo, ihc, ilc);
   for (long r = 0; r < R; ++r) {
-    ihi[static_cast<std::size_t>(r)] = static_cast<long>(ihc[r]);
-    ilo[static_cast<std::size_t>(r)] = static_cast<long>(ilc[r]);
+    ihi[r] = static_cast<long>(ihc[r]);
+    ilo[r] = static_cast<long>(ilc[r]);
   }
   const double ls = static_cast<double>(kStride);  // no stretch is longer
   const double q1 = 0.5 * ls * (1.0 + 1e-12), q2 = 0.125 * ls * ls * (1.0 + 1e-12), tol = 1e-12 * (1.0 + ls * ls);
@@ -570,8 +580,8 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
     floor_hi[r] = vmax[r] - margin;
     floor_lo[r] = vmin[r] + margin;
   }
-  std::vector<std::uint64_t> flags(static_cast<std::size_t>(nc * words));
-  for (long j = 0; j < nc; ++j) flag_outside(Yc + j * R, R, above, below, flags.data() + j * words);
+  std::uint64_t* flags = scratch.words(static_cast<std::size_t>(nc * words));  // flag_outside writes every word
+  for (long j = 0; j < nc; ++j) flag_outside(Yc + j * R, R, above, below, flags + j * words);
   for (long j = 0; j < ns; ++j) {
     const long a = col(j), b = col(j + 1);
     if (b - a < 2) continue;
@@ -580,7 +590,7 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
     const double* ya = Yc + j * R;
     const double* yb = ya + R;
     for (long w = 0; w < words; ++w) {
-      std::uint64_t bits = flags[static_cast<std::size_t>(j * words + w)] | flags[static_cast<std::size_t>((j + 1) * words + w)];
+      std::uint64_t bits = flags[j * words + w] | flags[(j + 1) * words + w];
       while (bits) {
         const long r = w * 64 + std::countr_zero(bits);
         bits &= bits - 1;
@@ -596,7 +606,7 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
         const double top = std::min(mid + p1 * l1, std::max(ya[r], yb[r]) + p2 * l2) + s;
         const double bottom = std::max(mid - p1 * l1, std::min(ya[r], yb[r]) - p2 * l2) - s;
         if (!(top > thr_hi[r]) && !(bottom < thr_lo[r])) continue;
-        std::size_t q = static_cast<std::size_t>(r);
+        const long q = r;
         for (long i = a + 1; i < b; ++i) {
           const double y = value(r, i);
           if (y > hi[r] || (y == hi[r] && i < ihi[q])) hi[r] = y, ihi[q] = i;
@@ -611,7 +621,7 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
   // first largest sample (and only that sample is a peak, whose refinement the margin bounds);
   // below it, every sample and every refinement of the row stays below the incoming extreme.
   for (long r = 0; r < R; ++r) {
-    const std::size_t q = static_cast<std::size_t>(r);
+    const long q = r;
     if (!(hi[r] < floor_hi[r])) vmax[r] = std::max(vmax[r], refine(r, ihi[q], hi[r]));
     if (!(lo[r] > floor_lo[r])) vmin[r] = std::min(vmin[r], refine(r, ilo[q], lo[r]));
   }
@@ -660,7 +670,7 @@ void FieldEnvelope::add(const FieldSamples& s) {
   const long J = field_.spans() + 1;
   const std::vector<double>& w = field_.omega();
   // Deflection and moment at the stations.
-  scan_extremes(P_, s.alpha, n, pmax_.data(), pmin_.data(), true, work_);
+  scan_extremes(P_, s.alpha, n, pmax_.data(), pmin_.data(), true, scratch_);
   // The quasi-static response of the same loads: a_m = F_m / w_m^2 (also the reactions').
   if (parts_.quasi_static || s.reactions_qs) {
     fw_.resize(static_cast<std::size_t>(n) * nm);
@@ -670,7 +680,7 @@ void FieldEnvelope::add(const FieldSamples& s) {
         fw_[o] = s.force[o] / (w[m] * w[m]);
       }
   }
-  if (parts_.quasi_static) scan_extremes(P_, fw_.data(), n, qmax_.data(), qmin_.data(), true, work_);
+  if (parts_.quasi_static) scan_extremes(P_, fw_.data(), n, qmax_.data(), qmin_.data(), true, scratch_);
   // Deck acceleration from the modal equation (or as given), when asked.
   if (parts_.deck_accel) {
     const double* acc = s.accel;
@@ -682,7 +692,7 @@ void FieldEnvelope::add(const FieldSamples& s) {
     if (acc) {
       // Unrefined: the acceleration jumps where a load's modal force does (a parabola through a
       // jump would overshoot); the passage step must resolve the fastest mode (docs/solvers.md).
-      scan_extremes(Dacc_, acc, n, amax_.data(), amin_.data(), false, work_);
+      scan_extremes(Dacc_, acc, n, amax_.data(), amin_.data(), false, scratch_);
     } else {
       accel_complete_ = false;
     }
