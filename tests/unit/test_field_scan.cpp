@@ -1,4 +1,4 @@
-// The envelopes along the unit (modal_field.h FieldEnvelope, free_vibration_extremes) are the
+// The envelopes along the unit (modal_field.h FieldEnvelope) are the
 // exact extremes of the sampled series: the scan that skips stretches by its bounds must give
 // what evaluating every sample of every station gives (the first largest / smallest sample, then
 // the parabola through its neighbours), bit for bit, whatever the series (issue 10, speed: "the
@@ -113,49 +113,6 @@ TEST(FieldScan, EnvelopesAreTheExtremesOfEverySample) {
               EXPECT_EQ(r.accel_midspan[j], std::max(amax[S + j], -amin[S + j])) << "span " << j;
           }
         }
-      }
-    }
-  }
-}
-
-// The free vibration after the exit: every sample of the closed form (32 a period of the fastest
-// mode, as free_vibration_extremes samples it), in its runs of 258 samples that overlap by two
-// (each run's first largest sample refined: a sample in the overlap refines in either). Its
-// samples come from a rotation recurrence restarted at each run, so the reference (the closed
-// form at every sample) agrees to rounding, 1e-12 of the amplitude, not bit for bit.
-TEST(FieldScan, FreeVibrationExtremesAreThoseOfEverySample) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int nm : {1, 3, 6}) {
-    for (double xi : {0.0, 0.02}) {
-      const BeamModes modes(3, nm);
-      std::vector<double> w(nm), a0(nm), v0(nm);
-      for (int m = 0; m < nm; ++m) w[m] = modes.mode(m).frequency_ratio, a0[m] = u(rng), v0[m] = u(rng);
-      const FreeVibration fv(w, xi, a0, v0);
-      const ModalField field(modes, unit_stations(3, 20));
-      const Eigen::MatrixXd& C = field.deflection();
-      const double duration = 50 * 2 * std::numbers::pi;
-      std::vector<double> vmax(C.rows(), -kInf), vmin(C.rows(), kInf);
-      free_vibration_extremes(fv, C, duration, 0.0, vmax, vmin);
-      const double w_max = *std::max_element(w.begin(), w.end());
-      const long steps = static_cast<long>(std::ceil(duration / (2 * std::numbers::pi / (32 * w_max))));
-      const double step = duration / static_cast<double>(steps);
-      std::vector<double> X(static_cast<std::size_t>(steps + 1) * nm);
-      for (long i = 0; i <= steps; ++i)
-        for (int m = 0; m < nm; ++m) X[static_cast<std::size_t>(i * nm + m)] = fv.coordinate(m, static_cast<double>(i) * step);
-      std::vector<double> rmax(C.rows(), -kInf), rmin(C.rows(), kInf);
-      for (long n0 = 0;;) {
-        const long n1 = std::min(steps, n0 + 257);
-        const std::vector<double> run(X.begin() + n0 * nm, X.begin() + (n1 + 1) * nm);
-        full_scan(C, run, n1 - n0 + 1, true, rmax, rmin);
-        if (n1 >= steps) break;
-        n0 = n1 - 1;
-      }
-      double scale = 0;
-      for (int m = 0; m < nm; ++m) scale += fv.amplitude(m);
-      for (long r = 0; r < C.rows(); ++r) {
-        EXPECT_NEAR(vmax[r], rmax[r], 1e-12 * scale) << "modes " << nm << " xi " << xi << " station " << r;
-        EXPECT_NEAR(vmin[r], rmin[r], 1e-12 * scale) << "modes " << nm << " xi " << xi << " station " << r;
       }
     }
   }

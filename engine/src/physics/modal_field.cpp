@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -277,60 +278,513 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
                    bool refined, std::vector<double>& work);
 }  // namespace
 
+namespace {
+// ---- The extremes of the free vibration (free_vibration_extremes) ----
+//
+// A row y(tau) = sum_m C_m a_m(tau) = Re sum_m d_m e^{s_m tau} (d_m = C_m c_m) is closed form with
+// every derivative: y^(n)(tau) = Re sum_m d_m s_m^n e^{s_m tau}, |s_m| = w_m, and |y^(n)(tau)| <=
+// sum_m |C_m| A_m w_m^n e^{-xi w_m tau} =: D_n(tau), decreasing in tau. Per row:
+//  * rows whose amplitude bound D_0(0) cannot beat the incoming extremes are skipped; a row whose
+//    modes all share one frequency has a closed-form maximum (its first crest, or an end);
+//  * pass 1: coarse samples, kFreeCoarse a period of the fastest mode, in blocks of kFreeBlock
+//    stretches from an exact start (the closed form; a rotation by e^{s h} inside the block): the
+//    largest and smallest sample of each block and of the row. A damped row stops where D_0 can
+//    no longer beat what it has reached;
+//  * pass 2: the stretches around the largest (smallest) sample first, then every block and
+//    stretch whose bound max(y_a, y_b) + D_2 h^2 / 8 (y minus its chord is at most D_2 (t - a)
+//    (b - t) / 2) beats the row's extreme so far is refined: the Taylor polynomial of degree
+//    kFreeTaylor about the stretch's mid-point (truncation <= D_0 (w_max h/2)^13 / 13! < 1e-15
+//    D_0), maximised by branch and bound (the same chord bound with the local second derivative
+//    |P''(c)| + D_3 |t - c|; where P'' + D_3 |t - c| < 0 the stretch is concave and Newton on
+//    P' = 0 finds its one maximum). The result is the continuous maximum to about 1e-13 of D_0.
+constexpr double kFreeCoarse = 8.0;  // coarse samples a period of the fastest mode  // coarse samples a period of the fastest mode  // coarse samples a period of the fastest mode  // coarse samples a period of the fastest mode  // coarse samples a period of the fastest mode
+constexpr long kFreeBlock = 32;      // stretches a block
+constexpr int kFreeTaylor = 12;      // degree of the local polynomial
+
+// P, P', P'' of p_0 + p_1 t + ... + p_K t^K at t (Horner).
+inline void poly_eval(const double* p, double t, double& v, double& d1, double& d2) {
+  v = p[kFreeTaylor], d1 = 0.0, d2 = 0.0;
+  for (int n = kFreeTaylor - 1; n >= 0; --n) {
+    d2 = d2 * t + d1;
+    d1 = d1 * t + v;
+    v = v * t + p[n];
+  }
+  d2 *= 2.0;
+}
+
+inline double poly_value(const double* p, double t) {
+  double v = p[kFreeTaylor];
+  for (int n = kFreeTaylor - 1; n >= 0; --n) v = v * t + p[n];
+  return v;
+}
+
+// max(best, max of P on [-L, L]), with |P'''| <= D3 there.
+double poly_max(const double* p, double L, double D3, double best) {
+  struct Interval {
+    double a, b, pa, pb;
+    int depth;
+  };
+  std::array<Interval, 128> stack;
+  int top = 0;
+  stack[top++] = {-L, L, poly_value(p, -L), poly_value(p, L), 0};
+  best = std::max({best, stack[0].pa, stack[0].pb});
+  while (top > 0) {
+    const Interval iv = stack[--top];
+    const double c = 0.5 * (iv.a + iv.b), hw = 0.5 * (iv.b - iv.a);
+    double pc, dc, d2c;
+    poly_eval(p, c, pc, dc, d2c);
+    best = std::max(best, pc);
+    const double curv = D3 * hw;  // |P''(t) - P''(c)| on the interval
+    if (std::max(iv.pa, iv.pb) + (std::abs(d2c) + curv) * hw * hw * 0.5 <= best) continue;
+    if (d2c + curv < 0) {  // concave: one maximum, where P' = 0 if P' changes sign
+      double v, da, db, dd;
+      poly_eval(p, iv.a, v, da, dd);
+      poly_eval(p, iv.b, v, db, dd);
+      if (!(da > 0 && db < 0)) continue;  // at an end: counted
+      double lo = iv.a, hi = iv.b, t = iv.a + da * (iv.b - iv.a) / (da - db);
+      for (int it = 0; it < 40; ++it) {
+        double d;
+        poly_eval(p, t, v, d, dd);
+        if (d > 0) lo = t;
+        else hi = t;
+        double next = t - d / dd;
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        const double step = std::abs(next - t);
+        t = next;
+        if (step <= 1e-13 * L) break;
+      }
+      best = std::max(best, poly_value(p, t));
+      continue;
+    }
+    // An inflection may lie inside: split (a stretch of 2^-40 of a sample step holds nothing).
+    if (iv.depth >= 40 || top + 2 > static_cast<int>(stack.size())) continue;
+    stack[top++] = {iv.a, c, iv.pa, pc, iv.depth + 1};
+    stack[top++] = {c, iv.b, pc, iv.pb, iv.depth + 1};
+  }
+  return best;
+}
+
+// max(best, max of P on [-L, L]), |P'''| <= D3 there. The usual stretch is concave (a crest): its
+// one maximum by Newton on P' = 0 from the secant of P' between the ends; otherwise poly_max.
+double stretch_max(const double* p, double L, double D3, double best) {
+  if (!(2.0 * p[2] + D3 * L < 0)) return poly_max(p, L, D3, best);
+  double v, da, db, dd;
+  poly_eval(p, -L, v, da, dd);
+  poly_eval(p, L, v, db, dd);
+  if (!(da > 0 && db < 0)) return best;  // the maximum is at an end: a coarse sample, counted
+  double lo = -L, hi = L, t = -L + 2.0 * L * da / (da - db);
+  for (int it = 0; it < 40; ++it) {
+    double d;
+    poly_eval(p, t, v, d, dd);
+    if (d > 0) lo = t;
+    else hi = t;
+    double next = t - d / dd;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const double step = std::abs(next - t);
+    t = next;
+    if (step <= 1e-9 * L) break;  // the value is then off by P'' (1e-9 L)^2 / 2: nothing
+  }
+  return std::max(best, poly_value(p, t));
+}
+
+// Largest value of Re(D e^{s tau}) on [0, T] (one frequency): an end, or the first crest, where
+// y' = |D s| e^{-sigma tau} cos(w_d tau + arg(D s)) falls through zero (later crests are no larger).
+double crest_max(std::complex<double> D, std::complex<double> s, double T) {
+  double best = std::max(D.real(), (D * std::exp(s * T)).real());
+  const double wd = s.imag();
+  if (!(wd > 0) || D == 0.0) return best;
+  double t = (0.5 * kPi - std::arg(D * s)) / wd;  // w_d t + arg(D s) = pi / 2 (mod 2 pi)
+  const double period = 2.0 * kPi / wd;
+  t -= std::floor(t / period) * period;
+  if (t <= T) best = std::max(best, (D * std::exp(s * t)).real());
+  return best;
+}
+
+// An upper bound of Q(t) = p_0 + p_1 t + ... + p_4 t^4 on [-L, L]; +inf unless Q is concave there.
+// Concave with Q'' <= -kappa: Q(u) <= Q(t) + Q'(t) (u - t) - kappa (u - t)^2 / 2 <= Q(t) +
+// Q'(t)^2 / (2 kappa) for any t, here one Newton step from the secant of Q' between the ends.
+double quartic_bound(const double* p, double L) {
+  const double kappa = -(2.0 * p[2] + 6.0 * std::abs(p[3]) * L + 12.0 * std::max(p[4], 0.0) * L * L);
+  if (!(kappa > 0)) return std::numeric_limits<double>::infinity();
+  auto q = [p](double t) { return p[0] + t * (p[1] + t * (p[2] + t * (p[3] + t * p[4]))); };
+  auto dq = [p](double t) { return p[1] + t * (2.0 * p[2] + t * (3.0 * p[3] + t * 4.0 * p[4])); };
+  const double da = dq(-L), db = dq(L);
+  if (!(da > 0)) return q(-L);  // decreasing from -L on
+  if (!(db < 0)) return q(L);   // increasing up to L
+  double t = -L + 2.0 * L * da / (da - db);
+  t = std::clamp(t - dq(t) / (2.0 * p[2] + t * (6.0 * p[3] + 12.0 * p[4] * t)), -L, L);
+  const double d = dq(t);
+  return q(t) + d * d / (2.0 * kappa);
+}
+
+// The scan of one free vibration over [0, duration], for any number of coefficient matrices.
+// The phasors of every coarse sample are kept when they are few (kFreeKeep values a mode), and
+// each row's coarse samples likewise (kFreeKeep values in all); otherwise a block is recomputed
+// when it is needed again.
+constexpr long kFreeKeep = 1L << 16;
+
+// Doubles that are written before they are read: not zero-filled (a vector's resize is).
+class RawBuffer {
+ public:
+  void resize(std::size_t n) {
+    if (n > capacity_) p_ = std::make_unique_for_overwrite<double[]>(n), capacity_ = n;
+  }
+  double& operator[](std::size_t i) { return p_[i]; }
+  const double& operator[](std::size_t i) const { return p_[i]; }
+  double* data() { return p_.get(); }
+
+ private:
+  std::unique_ptr<double[]> p_;
+  std::size_t capacity_ = 0;
+};
+
+class FreeScan {
+ public:
+  FreeScan(const FreeVibration& fv, double duration) : fv_(fv), nm_(fv.size()), T_(duration) {
+    if (nm_ == 0 || !(duration > 0)) return;
+    double w_max = 0;
+    for (int m = 0; m < nm_; ++m) w_max = std::max(w_max, fv.omega(m));
+    N_ = std::max(1L, static_cast<long>(std::ceil(duration * w_max * kFreeCoarse / (2.0 * kPi))));
+    h_ = duration / static_cast<double>(N_);
+    nb_ = (N_ + kFreeBlock - 1) / kFreeBlock;
+    const std::size_t nm = static_cast<std::size_t>(nm_), K1 = kFreeTaylor + 1;
+    rot_.resize(2 * nm);
+    half_.resize(2 * nm);
+    tre_.resize(nm * K1);
+    tim_.resize(nm * K1);
+    wn_.resize(nm * kPowers);
+    for (std::size_t m = 0; m < nm; ++m) {
+      const std::complex<double> s = fv.exponent()[m];
+      const std::complex<double> r = std::exp(s * h_), hr = std::exp(s * (0.5 * h_));
+      rot_[2 * m] = r.real(), rot_[2 * m + 1] = r.imag();
+      half_[2 * m] = hr.real(), half_[2 * m + 1] = hr.imag();
+      std::complex<double> t = 1.0;  // s^n / n!
+      for (std::size_t n = 0; n < K1; ++n) {
+        tre_[m * K1 + n] = t.real();
+        tim_[m * K1 + n] = t.imag();
+        t *= s / static_cast<double>(n + 1);
+      }
+      const double w = fv.omega(static_cast<int>(m));
+      double wp = 1.0;
+      for (std::size_t q = 0; q < kPowers; ++q, wp *= w) wn_[m * kPowers + q] = wp;
+    }
+    // Amplitudes at the block starts: |a_m(tau)| <= A_m e^{-xi w_m tau_b} for tau >= tau_b.
+    decay_.resize(static_cast<std::size_t>(nb_) * nm);
+    for (long b = 0; b < nb_; ++b)
+      for (std::size_t m = 0; m < nm; ++m) {
+        const int q = static_cast<int>(m);
+        const double rate = fv.xi() * fv.omega(q);
+        decay_[static_cast<std::size_t>(b) * nm + m] =
+            fv.amplitude(q) * (rate > 0 ? std::exp(-rate * tau(b * kFreeBlock)) : 1.0);
+      }
+    zstart_.resize(2 * nm * static_cast<std::size_t>(nb_ + 1));
+    have_start_.assign(static_cast<std::size_t>(nb_ + 1), 0);
+    keep_z_ = N_ + 1 <= kFreeKeep;
+    zstride_ = keep_z_ ? N_ + 1 : kFreeBlock + 1;
+    zr_.resize(nm * static_cast<std::size_t>(zstride_));
+    zi_.resize(nm * static_cast<std::size_t>(zstride_));
+    have_block_.assign(keep_z_ ? static_cast<std::size_t>(nb_) : 0, 0);
+    y_.resize(static_cast<std::size_t>(keep_z_ ? N_ + 1 : kFreeBlock + 1));
+    d_.resize(2 * nm);
+  }
+
+  // Rows of C (rows x modes): vmax[r], vmin[r] come in with the extremes so far and go out with
+  // the free vibration's counted.
+  void extremes(const Eigen::MatrixXd& C, double* vmax, double* vmin) {
+    if (C.rows() == 0 || N_ == 0) return;
+    select_rows(C, vmax, vmin);
+    if (rows_.empty()) return;
+    keep_y_ = static_cast<long>(rows_.size()) * (N_ + 1) <= kFreeKeep;
+    ys_.resize(keep_y_ ? rows_.size() * static_cast<std::size_t>(N_ + 1) : 0);
+    coarse_pass();
+    // Refinements: the stretches beside each row's largest (smallest) sample first (the best
+    // threshold), then every block and stretch whose bound can still beat it.
+    for (std::size_t q = 0; q < rows_.size(); ++q) {
+      if (rows_[q].up && rows_[q].bhi >= 0) refine_around(q, rows_[q].bhi, +1.0);
+      if (rows_[q].down && rows_[q].blo >= 0) refine_around(q, rows_[q].blo, -1.0);
+    }
+    const std::size_t nb = static_cast<std::size_t>(nb_);
+    const double g = 0.125 * h_ * h_;
+    for (long b = 0; b < nb_; ++b) {
+      for (std::size_t q = 0; q < rows_.size(); ++q) {
+        Row& row = rows_[q];
+        if (b >= row.stop) continue;
+        const double m2 = g * bound(row, b, 2);
+        const std::size_t o = q * nb + static_cast<std::size_t>(b);
+        const bool up = row.up && bmax_[o] + m2 > row.hi, down = row.down && bmin_[o] - m2 < row.lo;
+        if (!up && !down) continue;
+        long n;
+        const double* y = block_samples(q, b, n);
+        const Bounds bd = bounds(row, b);
+        for (long i = 0; i + 1 < n; ++i) {
+          const double ya = y[i], yb = y[i + 1];
+          if (up && std::max(ya, yb) + m2 > row.hi) refine(row, b, i, +1.0, bd);
+          if (down && std::min(ya, yb) - m2 < row.lo) refine(row, b, i, -1.0, bd);
+        }
+      }
+    }
+    for (const Row& row : rows_) {
+      vmax[row.r] = std::max(vmax[row.r], row.hi);
+      vmin[row.r] = std::min(vmin[row.r], row.lo);
+    }
+  }
+
+ private:
+  static constexpr std::size_t kPowers = 6;  // w_m^0 .. w_m^5
+
+  struct Row {
+    long r = 0;
+    bool up = false, down = false;  // the largest / smallest can still be beaten
+    double hi = 0, lo = 0;          // extremes so far (the incoming ones included)
+    long bhi = -1, blo = -1;        // blocks of the largest / smallest sample (-1: none beat)
+    long stop = 0;                  // first block not sampled (the bound cannot beat hi, lo)
+  };
+  struct Bounds {
+    double d3 = 0, r5 = 0;  // |y'''| and the fifth-order Taylor remainder over half a stretch
+  };
+
+  double tau(long j) const { return static_cast<double>(j) * h_; }
+  const double* coef(const Row& row) const { return &coef_[static_cast<std::size_t>(row.r * nm_)]; }
+
+  // The rows that can beat their extremes; the closed form for one frequency.
+  void select_rows(const Eigen::MatrixXd& C, double* vmax, double* vmin) {
+    const long R = C.rows();
+    rows_.clear();
+    coef_.resize(static_cast<std::size_t>(R * nm_));
+    for (long r = 0; r < R; ++r) {
+      double* c = &coef_[static_cast<std::size_t>(r * nm_)];
+      double b0 = 0;
+      bool one_frequency = true;
+      int first = -1;
+      for (int m = 0; m < nm_; ++m) {
+        c[m] = C(r, m);
+        const double b = std::abs(c[m]) * fv_.amplitude(m);
+        b0 += b;
+        if (b != 0) {
+          if (first < 0) first = m;
+          else one_frequency = one_frequency && fv_.omega(m) == fv_.omega(first);
+        }
+      }
+      Row row;
+      row.r = r;
+      row.up = b0 > vmax[r];
+      row.down = -b0 < vmin[r];
+      if (!row.up && !row.down) continue;
+      if (first < 0 || one_frequency) {
+        const int f = first < 0 ? 0 : first;
+        std::complex<double> D = 0.0;
+        for (int m = 0; m < nm_; ++m)
+          if (fv_.omega(m) == fv_.omega(f)) D += c[m] * fv_.phasor()[static_cast<std::size_t>(m)];
+        const std::complex<double> s = fv_.exponent()[static_cast<std::size_t>(f)];
+        if (row.up) vmax[r] = std::max(vmax[r], crest_max(D, s, T_));
+        if (row.down) vmin[r] = std::min(vmin[r], -crest_max(-D, s, T_));
+        continue;
+      }
+      row.hi = vmax[r];
+      row.lo = vmin[r];
+      row.stop = nb_;
+      rows_.push_back(row);
+    }
+  }
+
+  // Coarse samples of every row, block by block (undamped, with the phasors kept: every block at
+  // once): the extremes of each block and of the row.
+  void coarse_pass() {
+    const std::size_t nb = static_cast<std::size_t>(nb_), N1 = static_cast<std::size_t>(N_ + 1);
+    bmax_.assign(rows_.size() * nb, 0.0);
+    bmin_.assign(bmax_.size(), 0.0);
+    auto extremes_of = [&](std::size_t q, long b, const double* y, long n) {
+      Row& row = rows_[q];
+      double bh = y[0], bl = y[0];
+      for (long i = 1; i < n; ++i) bh = std::max(bh, y[i]), bl = std::min(bl, y[i]);
+      bmax_[q * nb + static_cast<std::size_t>(b)] = bh;
+      bmin_[q * nb + static_cast<std::size_t>(b)] = bl;
+      if (bh > row.hi) row.hi = bh, row.bhi = b;
+      if (bl < row.lo) row.lo = bl, row.blo = b;
+    };
+    if (keep_z_ && !(fv_.xi() > 0)) {
+      for (long b = 0; b < nb_; ++b) load_block(b);
+      for (std::size_t q = 0; q < rows_.size(); ++q) {
+        double* y = keep_y_ ? &ys_[q * N1] : y_.data();
+        compute_samples(rows_[q], 0, N_ + 1, y);
+        for (long b = 0; b < nb_; ++b) {
+          const long j0 = b * kFreeBlock;
+          extremes_of(q, b, y + j0, std::min(N_, j0 + kFreeBlock) - j0 + 1);
+        }
+      }
+      return;
+    }
+    for (long b = 0; b < nb_; ++b) {
+      bool any = false;
+      for (std::size_t q = 0; q < rows_.size(); ++q) {
+        Row& row = rows_[q];
+        if (b >= row.stop) continue;
+        if (b > 0 && fv_.xi() > 0) {
+          const double B = bound(row, b, 0);
+          if (!(B > row.hi) && !(-B < row.lo)) {
+            row.stop = b;
+            continue;
+          }
+        }
+        any = true;
+        load_block(b);
+        double* y = keep_y_ ? &ys_[q * N1 + static_cast<std::size_t>(b * kFreeBlock)] : y_.data();
+        compute_samples(row, zoff_, block_n_, y);
+        extremes_of(q, b, y, block_n_);
+      }
+      if (!any) break;
+    }
+  }
+
+  // sum_m |C_m| A_m w_m^n e^{-xi w_m tau_b}: bounds |y^(n)| from block b on.
+  double bound(const Row& row, long b, std::size_t n) const {
+    const double* c = coef(row);
+    const double* d = &decay_[static_cast<std::size_t>(b * nm_)];
+    double s = 0;
+    for (int m = 0; m < nm_; ++m) s += std::abs(c[m]) * d[m] * wn_[static_cast<std::size_t>(m) * kPowers + n];
+    return s * (1.0 + 1e-12);
+  }
+  Bounds bounds(const Row& row, long b) const {
+    const double L = 0.5 * h_;
+    Bounds bd;
+    bd.d3 = bound(row, b, 3);
+    bd.r5 = bound(row, b, 5) * L * L * L * L * L / 120.0;
+    return bd;
+  }
+
+  // Phasors c_m e^{s_m tau} at the samples of block b (zr_, zi_ from zoff_, mode stride
+  // zstride_): the block's start from the previous block's end (the closed form every 16 blocks
+  // and wherever it is not known), then rotated by e^{s h}: 1e-16 of the amplitude a rotation.
+  void load_block(long b) {
+    const long j0 = b * kFreeBlock, n = std::min(N_, j0 + kFreeBlock) - j0 + 1;
+    block_n_ = n;
+    zoff_ = keep_z_ ? j0 : 0;
+    if (b == loaded_ || (keep_z_ && have_block_[static_cast<std::size_t>(b)])) return;
+    const std::size_t nm = static_cast<std::size_t>(nm_), ub = static_cast<std::size_t>(b);
+    double* zs = &zstart_[2 * nm * ub];
+    if (!have_start_[ub])
+      for (std::size_t m = 0; m < nm; ++m) {
+        const std::complex<double> z = fv_.phasor()[m] * std::exp(fv_.exponent()[m] * tau(j0));
+        zs[2 * m] = z.real(), zs[2 * m + 1] = z.imag();
+      }
+    have_start_[ub] = 1;
+    const bool chain = !have_start_[ub + 1] && (b + 1) % 16 != 0;
+    double* next = &zstart_[2 * nm * (ub + 1)];
+    for (std::size_t m = 0; m < nm; ++m) {
+      double re = zs[2 * m], im = zs[2 * m + 1];
+      const double rr = rot_[2 * m], ri = rot_[2 * m + 1];
+      double* zr = &zr_[m * static_cast<std::size_t>(zstride_) + static_cast<std::size_t>(zoff_)];
+      double* zi = &zi_[m * static_cast<std::size_t>(zstride_) + static_cast<std::size_t>(zoff_)];
+      for (long i = 0; i < n; ++i) {
+        zr[i] = re, zi[i] = im;
+        const double t = re * rr - im * ri;
+        im = re * ri + im * rr;
+        re = t;
+      }
+      if (chain) next[2 * m] = zr[n - 1], next[2 * m + 1] = zi[n - 1];
+    }
+    if (chain) have_start_[ub + 1] = 1;
+    if (keep_z_) have_block_[ub] = 1;
+    loaded_ = b;
+  }
+
+  // The row's samples j0 .. j0 + n - 1 of the phasors in zr_ (j0: from the start of the loaded
+  // ones) into y.
+  void compute_samples(const Row& row, long j0, long n, double* y) const {
+    const double* c = coef(row);
+    const std::size_t zs = static_cast<std::size_t>(zstride_), zo = static_cast<std::size_t>(j0);
+    const double c0 = c[0];
+    const double* z0 = &zr_[zo];
+    for (long i = 0; i < n; ++i) y[i] = c0 * z0[i];
+    for (int m = 1; m < nm_; ++m) {
+      const double cm = c[m];
+      const double* zm = &zr_[static_cast<std::size_t>(m) * zs + zo];
+      for (long i = 0; i < n; ++i) y[i] += cm * zm[i];
+    }
+  }
+
+  // Row q's samples of block b (kept, or computed again), with block b loaded.
+  const double* block_samples(std::size_t q, long b, long& n) {
+    load_block(b);
+    n = block_n_;
+    if (keep_y_ && b < rows_[q].stop)
+      return &ys_[q * static_cast<std::size_t>(N_ + 1) + static_cast<std::size_t>(b * kFreeBlock)];
+    compute_samples(rows_[q], zoff_, block_n_, y_.data());
+    return y_.data();
+  }
+
+  // Refines the two stretches beside row q's largest (sign -1: smallest) sample of block b.
+  void refine_around(std::size_t q, long b, double sign) {
+    long n;
+    const double* y = block_samples(q, b, n);
+    long at = 0;
+    for (long i = 1; i < n; ++i)
+      if (sign * y[i] > sign * y[at]) at = i;
+    Row& row = rows_[q];
+    const Bounds bd = bounds(row, b);
+    if (at > 0) refine(row, b, at - 1, sign, bd);
+    if (at + 1 < n) refine(row, b, at, sign, bd);
+    // The stretch across the block's start or end: in the neighbouring block.
+    if (at == 0 && b > 0) {
+      load_block(b - 1);
+      refine(row, b - 1, block_n_ - 2, sign, bounds(row, b - 1));
+    }
+    if (at == n - 1 && b + 1 < nb_) {
+      load_block(b + 1);
+      refine(row, b + 1, 0, sign, bounds(row, b + 1));
+    }
+  }
+
+  // Refines stretch i of block b, loaded (sign -1: the smallest): the Taylor polynomial about its
+  // mid-point; first to degree 4 with the remainder R5 (a stretch whose quartic cannot beat the
+  // extreme so far is done), then to degree kFreeTaylor, maximised.
+  void refine(Row& row, long b, long i, double sign, const Bounds& bd) {
+    (void)b;
+    const std::size_t nm = static_cast<std::size_t>(nm_), K1 = kFreeTaylor + 1;
+    const std::size_t zs = static_cast<std::size_t>(zstride_), zo = static_cast<std::size_t>(zoff_ + i);
+    const double* c = coef(row);
+    for (std::size_t m = 0; m < nm; ++m) {  // d_m = sign C_m z_m e^{s_m h/2}
+      const double zr = zr_[m * zs + zo], zi = zi_[m * zs + zo];
+      const double hr = half_[2 * m], hi = half_[2 * m + 1], cm = sign * c[m];
+      d_[2 * m] = cm * (zr * hr - zi * hi);
+      d_[2 * m + 1] = cm * (zr * hi + zi * hr);
+    }
+    std::array<double, kFreeTaylor + 1> p{};
+    auto coefficients = [&](std::size_t n0, std::size_t n1) {
+      for (std::size_t m = 0; m < nm; ++m) {
+        const double dr = d_[2 * m], di = d_[2 * m + 1];
+        const double* tr = &tre_[m * K1];
+        const double* ti = &tim_[m * K1];
+        for (std::size_t n = n0; n < n1; ++n) p[n] += dr * tr[n] - di * ti[n];
+      }
+    };
+    coefficients(0, 5);
+    double& best = sign > 0 ? row.hi : row.lo;
+    const double bs = sign * best, L = 0.5 * h_;
+    if (quartic_bound(p.data(), L) + bd.r5 <= bs) return;
+    coefficients(5, K1);
+    best = sign * stretch_max(p.data(), L, bd.d3, bs);
+  }
+
+  const FreeVibration& fv_;
+  int nm_;
+  double T_, h_ = 0;
+  long N_ = 0, nb_ = 0, block_n_ = 0, loaded_ = -1, zstride_ = 0, zoff_ = 0;
+  bool keep_z_ = false, keep_y_ = false;
+  std::vector<char> have_start_, have_block_;
+  std::vector<double> rot_, half_, tre_, tim_, wn_, decay_, zstart_, d_, coef_, bmax_, bmin_;
+  RawBuffer zr_, zi_, y_, ys_;
+  std::vector<Row> rows_;
+};
+}  // namespace
+
 void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, double duration,
                              double dtau, std::vector<double>& vmax, std::vector<double>& vmin) {
-  const int nm = fv.size();
-  if (!(duration > 0) || nm == 0 || C.rows() == 0) return;
-  double w_max = 0;
-  for (int m = 0; m < nm; ++m) w_max = std::max(w_max, fv.omega(m));
-  // 32 samples per period of the fastest mode, with parabolic refinement: a sinusoid's peak to
-  // about 2e-5 (16 samples: 3e-4). The passage step is not needed: the motion is closed form.
+  // The passage step is not needed: the motion is closed form.
   (void)dtau;
-  const double step_max = 2.0 * kPi / (32.0 * w_max);
-  const long steps = static_cast<long>(std::ceil(duration / step_max));
-  const double step = duration / static_cast<double>(steps);
-  // Active rows (their bound can still beat their extremes), sampled in chunks: Y = C_active A.
-  std::vector<int> active(C.rows());
-  for (int r = 0; r < C.rows(); ++r) active[r] = r;
-  constexpr long kChunk = 256;
-  Eigen::MatrixXd A(nm, kChunk + 2), Ca;
-  std::vector<double> amax, amin, work;
-  long n0 = 0;  // first sample of the chunk (sample 0 = the exit state)
-  while (true) {
-    // Drop rows that the free vibration can no longer push past their extremes from the chunk's
-    // start on (the bound decreases in time): before the first chunk this drops the rows whose
-    // passage extremes the whole free vibration cannot beat.
-    {
-      const double tau0 = static_cast<double>(n0) * step;
-      std::vector<int> still;
-      for (int r : active) {
-        const Eigen::RowVectorXd row = C.row(r);
-        const double b = fv.bound(row.data(), 1, tau0);
-        if (b > vmax[r] || -b < vmin[r]) still.push_back(r);
-      }
-      active.swap(still);
-    }
-    if (active.empty()) break;
-    const long n1 = std::min(steps, n0 + kChunk + 1);  // samples n0 .. n1
-    const long cols = n1 - n0 + 1;
-    for (int m = 0; m < nm; ++m) {  // exact at the chunk start, then rotation by e^{s step}
-      std::complex<double> z = fv.phasor()[m] * std::exp(fv.exponent()[m] * (static_cast<double>(n0) * step));
-      const std::complex<double> rot = std::exp(fv.exponent()[m] * step);
-      for (long c = 0; c < cols; ++c) {
-        A(m, c) = z.real();
-        z *= rot;
-      }
-    }
-    Ca.resize(static_cast<long>(active.size()), nm);
-    for (std::size_t i = 0; i < active.size(); ++i) Ca.row(static_cast<long>(i)) = C.row(active[i]);
-    amax.resize(active.size());
-    amin.resize(active.size());
-    for (std::size_t i = 0; i < active.size(); ++i) amax[i] = vmax[active[i]], amin[i] = vmin[active[i]];
-    scan_extremes(Ca, A.data(), cols, amax.data(), amin.data(), true, work);
-    for (std::size_t i = 0; i < active.size(); ++i) vmax[active[i]] = amax[i], vmin[active[i]] = amin[i];
-    if (n1 >= steps) break;
-    n0 = n1 - 1;  // the next chunk starts at this one's last two samples (peaks refine across)
-  }
+  if (!(duration > 0) || fv.size() == 0 || C.rows() == 0) return;
+  FreeScan scan(fv, duration);
+  scan.extremes(C, vmax.data(), vmin.data());
 }
 
 FreeVibration free_accelerations(const FreeVibration& fv) {
@@ -698,20 +1152,17 @@ void FieldEnvelope::add(const FieldSamples& s) {
 }
 
 void FieldEnvelope::add_free_vibration(const FreeVibration& fv, double duration, double dtau) {
-  if (!(duration > 0)) return;
-  const long S2 = P_.rows(), J = field_.spans() + 1;
-  Eigen::MatrixXd C(S2 + J, field_.modes());
-  C << P_, field_.reaction();
-  std::vector<double> vmax(pmax_), vmin(pmin_);
-  vmax.insert(vmax.end(), rmax_.begin(), rmax_.end());
-  vmin.insert(vmin.end(), rmin_.begin(), rmin_.end());
-  free_vibration_extremes(fv, C, duration, dtau, vmax, vmin);
-  std::copy(vmax.begin(), vmax.begin() + S2, pmax_.begin());
-  std::copy(vmin.begin(), vmin.begin() + S2, pmin_.begin());
-  std::copy(vmax.begin() + S2, vmax.end(), rmax_.begin());
-  std::copy(vmin.begin() + S2, vmin.end(), rmin_.begin());
+  (void)dtau;  // the motion is closed form: free_vibration_extremes
+  if (!(duration > 0) || fv.size() == 0) return;
+  {
+    FreeScan scan(fv, duration);
+    scan.extremes(P_, pmax_.data(), pmin_.data());
+    scan.extremes(field_.reaction(), rmax_.data(), rmin_.data());
+  }
   // The deck acceleration: the modal accelerations vibrate freely too.
-  free_vibration_extremes(free_accelerations(fv), Dacc_, duration, dtau, amax_, amin_);
+  const FreeVibration acc = free_accelerations(fv);
+  FreeScan scan(acc, duration);
+  scan.extremes(Dacc_, amax_.data(), amin_.data());
 }
 
 FieldResult FieldEnvelope::result() const {
