@@ -51,7 +51,9 @@ TEST(PassageWindow, IssueCaseConvergesAtSecondOrder) {
 // Frýba (Vehicle Loading of Structures, 1972, ch. 1): a force crossing a simply supported span,
 // one mode, undamped: after it leaves, the span vibrates freely with mid-span amplitude
 //     Y_free / Y_static = 2 alpha |cos(pi / (2 alpha))| / |1 - alpha^2|,  alpha = Vc / 2
-// (pi/2 at alpha = 1), Y_static = 1 (one mode, in y*). Ours: the free maximum to 1e-4.
+// (pi/2 at alpha = 1), Y_static = 1 (one mode, in y*). Ours: the free maximum to 2e-5 (the free
+// vibration's crest is exact, closed form; what remains, 1.25e-5 at every Vc, is the exit state's
+// second-order error at the default 256 steps a span).
 TEST(FreeVibration, SingleModeAmplitudeMatchesFryba) {
   for (double Vc : {0.5, 0.8, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0}) {
     const double a = Vc / 2.0;
@@ -59,7 +61,7 @@ TEST(FreeVibration, SingleModeAmplitudeMatchesFryba) {
                            ? kPi / 2.0
                            : 2.0 * a * std::abs(std::cos(kPi / (2.0 * a))) / std::abs(1.0 - a * a);
     const PartialResult r = solve_partial(point_force(1, 1, Vc));
-    EXPECT_NEAR(r.Ym_free, ref, 1e-4 * std::max(ref, 0.1)) << "Vc " << Vc;
+    EXPECT_NEAR(r.Ym_free, ref, 2e-5 * std::max(ref, 0.1)) << "Vc " << Vc;
     EXPECT_GE(r.Ym, r.Ym_free);
     EXPECT_GE(r.Ym, r.Ym_passage);
   }

@@ -690,15 +690,16 @@ class FreeScan {
 
   // The row's samples j0 .. j0 + n - 1 of the phasors in zr_ (j0: from the start of the loaded
   // ones) into y.
-  void compute_samples(const Row& row, long j0, long n, double* y) const {
+  void compute_samples(const Row& row, long j0, long n, double* __restrict y) const {
     const double* c = coef(row);
+    const int nm = nm_;
     const std::size_t zs = static_cast<std::size_t>(zstride_), zo = static_cast<std::size_t>(j0);
     const double c0 = c[0];
-    const double* z0 = &zr_[zo];
+    const double* __restrict z0 = &zr_[zo];
     for (long i = 0; i < n; ++i) y[i] = c0 * z0[i];
-    for (int m = 1; m < nm_; ++m) {
+    for (int m = 1; m < nm; ++m) {
       const double cm = c[m];
-      const double* zm = &zr_[static_cast<std::size_t>(m) * zs + zo];
+      const double* __restrict zm = &zr_[static_cast<std::size_t>(m) * zs + zo];
       for (long i = 0; i < n; ++i) y[i] += cm * zm[i];
     }
   }
