@@ -168,6 +168,20 @@ TEST(FreeVibrationExtremes, RandomCasesMatchDenseSampling) {
   }
 }
 
+// A free vibration of more coarse samples than the scan keeps (2^16: a headway-free undamped
+// unit of high modes) is scanned block by block, its phasors recomputed when a block is needed
+// again: the same continuous extremes.
+TEST(FreeVibrationExtremes, LongFreeVibrationsScanBlockByBlock) {
+  std::mt19937 rng(11);
+  const BeamModes modes(1, 2);  // w = 1, 4
+  const FreeVibration fv = random_exit(modes, 0.0, rng);
+  const ModalField field(modes, unit_stations(1, 8));
+  const Eigen::MatrixXd C = field.deflection().middleRows(1, 2);  // X = 1/8, 1/4: both modes
+  const double T = 2100.0 * kTwoPi;  // 2100 x 4 x 8 = 67,200 coarse samples
+  const std::vector<double> none_max(C.rows(), -kInf), none_min(C.rows(), kInf);
+  expect_continuous_extremes(fv, C, T, none_max, none_min, "long");
+}
+
 // One frequency (one mode): the closed form, Re(D e^{s tau}) at its first crest: |D| undamped
 // once a period has passed, and for a damped mode the first crest's e^{-xi w tau} |D| cos(...).
 TEST(FreeVibrationExtremes, OneModeIsItsFirstCrest) {
