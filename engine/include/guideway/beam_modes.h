@@ -108,4 +108,32 @@ class ShapeSampler {
   std::vector<double> shape_, integral_;
 };
 
+// The antiderivatives of all modes at E points moving together, x0_e + n dx (n = 0, 1, ...: the
+// edges of the pads of a passage): the values of E ShapeSamplers (kIntegral) stepped with next(),
+// bit for bit, with the step of every point inside its span done in one loop over modes and
+// points (it vectorizes). integral(m, e) = integral_0^x phi_m at point e.
+class IntegralSampler {
+ public:
+  IntegralSampler(const BeamModes& modes, const std::vector<double>& x0, double dx);
+  void next();  // n -> n + 1 (the first call after construction evaluates n = 0)
+  int points() const { return E_; }
+  double integral(int m, int e) const { return integral_[static_cast<std::size_t>(e * nm_ + m)]; }
+
+ private:
+  void enter_span(int e);   // the span's coefficients and the exact basis at point e
+  void output(int e);       // point e's outputs from its basis
+  const BeamModes& modes_;
+  int nm_, k_, E_;
+  double dx_;
+  long index_ = -1;
+  std::vector<double> x0_, x_;
+  std::vector<int> span_;  // per point: span of x (-1 before the unit, k after it; -2: none yet)
+  // Component q of mode m at point e: data_[q nm E + e nm + m] (slots as ShapeSampler).
+  enum Slot : int { kBasis = 0, kStep = 4, kCoef = 8, kStart = 12, kLambda = 13, kExpNegLambda = 14, kSlots = 15 };
+  double* slot(int q) { return data_.data() + static_cast<std::size_t>(q) * static_cast<std::size_t>(nm_ * E_); }
+  std::vector<double> data_;
+  std::vector<double> integral_;  // [e nm + m]
+  std::vector<char> advance_;     // per point: steps within its span this time
+};
+
 }  // namespace guideway

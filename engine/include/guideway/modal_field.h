@@ -74,6 +74,7 @@ class StaticBeam {
   std::vector<double> qstart_;               // [span * (k+1) + j]: integral of R_j from 0 to span
   // [span * (k+1) + j]: the antiderivative's coefficients c_0, c_1 / 2, c_2 / 3, c_3 / 4.
   std::vector<std::array<double, 4>> ipoly_;
+  std::vector<double> ipoly_by_support_;  // the same, [(span * 4 + q) * (k+1) + j]
 };
 
 // Modal coefficients of the field quantities at the stations and supports.
@@ -253,7 +254,7 @@ class FieldEnvelope {
   std::vector<double> amax_, amin_;  // deck acceleration, rows of Dacc_
   std::vector<double> qmax_, qmin_;  // quasi-static extremes of P_ rows
   std::vector<double> rmax_, rmin_, rstatic_;
-  std::vector<double> acc_, fw_;  // buffers reused across calls
+  std::vector<double> acc_, fw_, w2_, rv_;  // buffers reused across calls
   ScanScratch scratch_;
   std::vector<long> imx_, imn_;
 };

@@ -358,6 +358,121 @@ void ShapeSampler::update_outputs() {
   }
 }
 
+// ---- IntegralSampler: ShapeSampler's kIntegral arithmetic for E points at once. ----
+
+IntegralSampler::IntegralSampler(const BeamModes& modes, const std::vector<double>& x0, double dx)
+    : modes_(modes), nm_(modes.size()), k_(modes.spans()), E_(static_cast<int>(x0.size())), dx_(dx),
+      x0_(x0), x_(x0.size(), 0.0), span_(x0.size(), -2) {
+  const std::size_t n = static_cast<std::size_t>(nm_ * E_);
+  data_.assign(kSlots * n, 0.0);
+  integral_.assign(n, 0.0);
+  for (int m = 0; m < nm_; ++m) {
+    const BeamMode& mode = modes.mode(m);
+    const double l = mode.lambda;
+    const double step[4] = {std::cos(l * dx), std::sin(l * dx), std::exp(l * dx), std::exp(-l * dx)};
+    for (int e = 0; e < E_; ++e) {
+      const int i = e * nm_ + m;
+      slot(kLambda)[i] = l;
+      slot(kExpNegLambda)[i] = mode.exp_neg_lambda;
+      for (int q = 0; q < 4; ++q) slot(kStep + q)[i] = step[q];
+    }
+  }
+}
+
+void IntegralSampler::enter_span(int e) {
+  const double xi = x_[static_cast<std::size_t>(e)] - span_[static_cast<std::size_t>(e)];
+  const std::size_t sp = static_cast<std::size_t>(span_[static_cast<std::size_t>(e)]);
+  for (int m = 0; m < nm_; ++m) {
+    const BeamMode& mode = modes_.mode(m);
+    const std::array<double, 4> b = basis(mode.lambda, xi);
+    const int i = e * nm_ + m;
+    for (int q = 0; q < 4; ++q) {
+      slot(kBasis + q)[i] = b[q];
+      slot(kCoef + q)[i] = mode.coef[sp][static_cast<std::size_t>(q)];
+    }
+    slot(kStart)[i] = mode.integral_start[sp];
+  }
+}
+
+void IntegralSampler::output(int e) {
+  for (int m = 0; m < nm_; ++m) {
+    const int i = e * nm_ + m;
+    const double b0 = slot(kBasis)[i], b1 = slot(kBasis + 1)[i], b2 = slot(kBasis + 2)[i], b3 = slot(kBasis + 3)[i];
+    const double c0 = slot(kCoef)[i], c1 = slot(kCoef + 1)[i], c2 = slot(kCoef + 2)[i], c3 = slot(kCoef + 3)[i];
+    integral_[static_cast<std::size_t>(i)] =
+        slot(kStart)[i] + (c0 * (1.0 - b1) + c1 * b0 + c2 * (b2 - slot(kExpNegLambda)[i]) + c3 * (1.0 - b3)) / slot(kLambda)[i];
+  }
+}
+
+namespace {
+// The step within the span and the antiderivative (ShapeSampler::advance<false, true>'s
+// expressions) for entries i = 0..n-1.
+void advance_integrals(long n, double* __restrict b0, double* __restrict b1,
+                       double* __restrict b2, double* __restrict b3, const double* __restrict s0,
+                       const double* __restrict s1, const double* __restrict s2,
+                       const double* __restrict s3, const double* __restrict c0,
+                       const double* __restrict c1, const double* __restrict c2,
+                       const double* __restrict c3, const double* __restrict start,
+                       const double* __restrict lambda, const double* __restrict enl,
+                       double* __restrict integral) {
+  for (long i = 0; i < n; ++i) {
+    const double sn = b0[i] * s0[i] + b1[i] * s1[i];
+    const double cs = b1[i] * s0[i] - b0[i] * s1[i];
+    const double e1 = b2[i] * s2[i];
+    const double e2 = b3[i] * s3[i];
+    b0[i] = sn;
+    b1[i] = cs;
+    b2[i] = e1;
+    b3[i] = e2;
+    integral[i] = start[i] + (c0[i] * (1.0 - cs) + c1[i] * sn + c2[i] * (e1 - enl[i]) + c3[i] * (1.0 - e2)) / lambda[i];
+  }
+}
+}  // namespace
+
+void IntegralSampler::next() {
+  const long n = ++index_;
+  advance_.resize(static_cast<std::size_t>(E_));
+  for (int e = 0; e < E_; ++e) {
+    const std::size_t q = static_cast<std::size_t>(e);
+    const double x = x0_[q] + static_cast<double>(n) * dx_;
+    // As ShapeSampler::seek: floor(x) for 0 <= x < k, -1 before the unit, k after it.
+    const int span = x < 0 ? -1 : (x >= k_ ? k_ : static_cast<int>(x));
+    const bool inside = span >= 0 && span < k_;
+    const bool advance = n > 0 && span == span_[q] && inside;
+    advance_[q] = advance;
+    const bool entered = span != span_[q];
+    x_[q] = x;
+    span_[q] = span;
+    if (advance) continue;
+    if (!inside) {
+      if (entered)
+        for (int m = 0; m < nm_; ++m)
+          integral_[static_cast<std::size_t>(e * nm_ + m)] =
+              span < 0 ? 0.0 : modes_.mode(m).integral_start[static_cast<std::size_t>(k_)];
+      continue;
+    }
+    enter_span(e);
+    output(e);
+  }
+  // The points that step within their span, run by run of consecutive points (their entries are
+  // contiguous).
+  for (int e0 = 0; e0 < E_;) {
+    if (!advance_[static_cast<std::size_t>(e0)]) {
+      ++e0;
+      continue;
+    }
+    int e1 = e0 + 1;
+    while (e1 < E_ && advance_[static_cast<std::size_t>(e1)]) ++e1;
+    const std::size_t o = static_cast<std::size_t>(e0) * static_cast<std::size_t>(nm_);
+    advance_integrals(static_cast<long>(e1 - e0) * nm_, slot(kBasis) + o, slot(kBasis + 1) + o,
+                      slot(kBasis + 2) + o, slot(kBasis + 3) + o, slot(kStep) + o, slot(kStep + 1) + o,
+                      slot(kStep + 2) + o, slot(kStep + 3) + o, slot(kCoef) + o, slot(kCoef + 1) + o,
+                      slot(kCoef + 2) + o, slot(kCoef + 3) + o, slot(kStart) + o, slot(kLambda) + o,
+                      slot(kExpNegLambda) + o, integral_.data() + o);
+    e0 = e1;
+  }
+}
+
 }  // namespace guideway
 
 namespace guideway {

@@ -61,23 +61,26 @@ class PadForcing {
       : nm_(g.nm), Lp_(p.Lp), pads_(p.Lp > 0) {
     const double x_first = static_cast<double>(g.n_start) * g.h;
     if (pads_) {
-      for (double off : {0.5 * p.Lp, -0.5 * p.Lp, -p.La + 0.5 * p.Lp, -p.La - 0.5 * p.Lp})
-        edges_.emplace_back(modes, x_first + off, g.h, ShapeSampler::kIntegral);
+      // The four pad edges stepped together (IntegralSampler: the ShapeSamplers' values).
+      std::vector<double> x0;
+      for (double off : {0.5 * p.Lp, -0.5 * p.Lp, -p.La + 0.5 * p.Lp, -p.La - 0.5 * p.Lp}) x0.push_back(x_first + off);
+      edges4_.emplace(modes, x0, g.h);
+      edges4_->next();
     } else {
       for (double off : {0.0, -p.La}) edges_.emplace_back(modes, x_first + off, g.h, ShapeSampler::kShape);
+      for (auto& e : edges_) e.seek(0);
     }
-    for (auto& e : edges_) e.seek(0);
   }
   void next() {
+    if (pads_) edges4_->next();
     for (auto& e : edges_) e.next();
   }
   void evaluate(std::vector<double>& f) const {
     for (int m = 0; m < nm_; ++m) {
       double psi;
       if (pads_) {
-        psi = (edges_[0].integral()[m] - edges_[1].integral()[m] + edges_[2].integral()[m] -
-               edges_[3].integral()[m]) /
-              Lp_;
+        const IntegralSampler& I = *edges4_;
+        psi = (I.integral(m, 0) - I.integral(m, 1) + I.integral(m, 2) - I.integral(m, 3)) / Lp_;
       } else {
         psi = edges_[0].shape()[m] + edges_[1].shape()[m];
       }
@@ -89,7 +92,8 @@ class PadForcing {
   int nm_;
   double Lp_;
   bool pads_;
-  std::vector<ShapeSampler> edges_;
+  std::optional<IntegralSampler> edges4_;  // pads: the four edges
+  std::vector<ShapeSampler> edges_;        // point loads: the two points
 };
 
 // Modal coordinates a_m and modal forces F_m at every grid point (point-major: [n * nm + m]),

@@ -106,6 +106,7 @@ void StaticBeam::prepare_polynomials() {
   // cubic): interpolate it exactly at a = 0, 1/3, 2/3, 1, then integrate.
   poly_.assign(static_cast<std::size_t>(k_) * (k_ + 1), {});
   ipoly_.assign(poly_.size(), {});
+  ipoly_by_support_.assign(4 * poly_.size(), 0.0);
   qstart_.assign(static_cast<std::size_t>(k_ + 1) * (k_ + 1), 0.0);
   Eigen::Matrix4d V;
   for (int r = 0; r < 4; ++r) {
@@ -126,11 +127,28 @@ void StaticBeam::prepare_polynomials() {
       auto& pc = poly_[static_cast<std::size_t>(sp) * (k_ + 1) + j];
       for (int q = 0; q < 4; ++q) pc[q] = c(q, j);
       ipoly_[static_cast<std::size_t>(sp) * (k_ + 1) + j] = {pc[0], pc[1] / 2, pc[2] / 3, pc[3] / 4};
+      for (int q = 0; q < 4; ++q)
+        ipoly_by_support_[(static_cast<std::size_t>(sp) * 4 + q) * (k_ + 1) + j] =
+            ipoly_[static_cast<std::size_t>(sp) * (k_ + 1) + j][static_cast<std::size_t>(q)];
       qstart_[static_cast<std::size_t>(sp + 1) * (k_ + 1) + j] =
           qstart_[static_cast<std::size_t>(sp) * (k_ + 1) + j] + pc[0] + pc[1] / 2 + pc[2] / 3 + pc[3] / 4;
     }
   }
 }
+
+namespace {
+// R_j += w (Q_j(ah) - Q_j(al)), Q_j(a) = qs_j + a (c0_j + a (c1_j + a (c2_j + a c3_j))) on the
+// spans of the pad's ends (coefficient q of support j at [q J + j]).
+void add_pad_span_integrals(int J, const double* __restrict qsl, const double* __restrict cl, double al,
+                            const double* __restrict qsh, const double* __restrict ch, double ah,
+                            double w, double* __restrict R) {
+  for (int j = 0; j < J; ++j) {
+    const double ql = qsl[j] + al * (cl[j] + al * (cl[J + j] + al * (cl[2 * J + j] + al * cl[3 * J + j])));
+    const double qh = qsh[j] + ah * (ch[j] + ah * (ch[J + j] + ah * (ch[2 * J + j] + ah * ch[3 * J + j])));
+    R[j] += w * (qh - ql);
+  }
+}
+}  // namespace
 
 void StaticBeam::add_pad_reactions(double Xc, double Lp, double share, double* R) const {
   const int J = k_ + 1;
@@ -158,15 +176,11 @@ void StaticBeam::add_pad_reactions(double Xc, double Lp, double share, double* R
   const double w = share / Lp;
   // The antiderivative c0 a + c1 a^2 / 2 + c2 a^3 / 3 + c3 a^4 / 4 from the span's start, with the
   // divided coefficients precomputed (a * c3 / 4 = a * (c3 / 4) exactly: a power of two).
-  const std::array<double, 4>* cl = ipoly_.data() + static_cast<std::size_t>(sl) * J;
-  const std::array<double, 4>* ch = ipoly_.data() + static_cast<std::size_t>(sh) * J;
-  const double* qsl = qstart_.data() + static_cast<std::size_t>(sl) * J;
-  const double* qsh = qstart_.data() + static_cast<std::size_t>(sh) * J;
-  for (int j = 0; j < J; ++j) {
-    const double ql = qsl[j] + al * (cl[j][0] + al * (cl[j][1] + al * (cl[j][2] + al * cl[j][3])));
-    const double qh = qsh[j] + ah * (ch[j][0] + ah * (ch[j][1] + ah * (ch[j][2] + ah * ch[j][3])));
-    R[j] += w * (qh - ql);
-  }
+  // Coefficient q of support j at [q J + j] (the loop over the supports vectorizes).
+  const double* cl = ipoly_by_support_.data() + static_cast<std::size_t>(sl) * 4 * J;
+  const double* ch = ipoly_by_support_.data() + static_cast<std::size_t>(sh) * 4 * J;
+  add_pad_span_integrals(J, qstart_.data() + static_cast<std::size_t>(sl) * J, cl, al,
+                         qstart_.data() + static_cast<std::size_t>(sh) * J, ch, ah, w, R);
 }
 
 // ---- ModalField ----
@@ -671,8 +685,8 @@ void FieldEnvelope::add(const FieldSamples& s) {
   const std::vector<double>& w = field_.omega();
   // Deflection and moment at the stations.
   scan_extremes(P_, s.alpha, n, pmax_.data(), pmin_.data(), true, scratch_);
-  // The quasi-static response of the same loads: a_m = F_m / w_m^2 (also the reactions').
-  if (parts_.quasi_static || s.reactions_qs) {
+  // The quasi-static response of the same loads: a_m = F_m / w_m^2.
+  if (parts_.quasi_static) {
     fw_.resize(static_cast<std::size_t>(n) * nm);
     for (long i = 0; i < n; ++i)
       for (int m = 0; m < nm; ++m) {
@@ -701,16 +715,25 @@ void FieldEnvelope::add(const FieldSamples& s) {
   // remainder sum_m r_jm (a_m - F_m / w_m^2). Unrefined: a point load crossing a support puts a
   // kink (not a smooth peak) in their history, which a parabola would overshoot.
   if (!s.reactions_qs) return;
-  const Eigen::MatrixXd& Rm = field_.reaction();
+  const double* rm = field_.reaction().data();  // column-major: [m * J + j]
+  w2_.resize(static_cast<std::size_t>(nm));
+  for (int m = 0; m < nm; ++m) w2_[static_cast<std::size_t>(m)] = w[m] * w[m];
+  rv_.resize(static_cast<std::size_t>(J));
+  double* v = rv_.data();
   for (long i = 0; i < n; ++i) {
     const double* a = s.alpha + static_cast<std::size_t>(i) * nm;
-    const double* q = fw_.data() + static_cast<std::size_t>(i) * nm;
+    const double* f = s.force + static_cast<std::size_t>(i) * nm;
     const double* rqs = s.reactions_qs + static_cast<std::size_t>(i) * J;
+    // v_j = R_qs,j + sum_m r_jm (a_m - F_m / w_m^2), the modes in order for every support.
+    for (long j = 0; j < J; ++j) v[j] = rqs[j];
+    for (int m = 0; m < nm; ++m) {
+      const double d = a[m] - f[m] / w2_[static_cast<std::size_t>(m)];
+      const double* rc = rm + static_cast<std::size_t>(m) * J;
+      for (long j = 0; j < J; ++j) v[j] += rc[j] * d;
+    }
     for (long j = 0; j < J; ++j) {
-      double v = rqs[j];
-      for (int m = 0; m < nm; ++m) v += Rm(j, m) * (a[m] - q[m]);
-      rmax_[j] = std::max(rmax_[j], v);
-      rmin_[j] = std::min(rmin_[j], v);
+      rmax_[j] = std::max(rmax_[j], v[j]);
+      rmin_[j] = std::min(rmin_[j], v[j]);
       rstatic_[j] = std::max(rstatic_[j], rqs[j]);
     }
   }
