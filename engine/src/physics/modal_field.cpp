@@ -485,7 +485,6 @@ class FreeScan {
     zi_.resize(nm * static_cast<std::size_t>(zstride_));
     have_block_.assign(keep_z_ ? static_cast<std::size_t>(nb_) : 0, 0);
     y_.resize(static_cast<std::size_t>(keep_z_ ? N_ + 1 : kFreeBlock + 1));
-    d_.resize(2 * nm);
   }
 
   // Rows of C (rows x modes): vmax[r], vmin[r] come in with the extremes so far and go out with
@@ -516,11 +515,8 @@ class FreeScan {
         long n;
         const double* y = block_samples(q, b, n);
         const Bounds bd = bounds(row, b);
-        for (long i = 0; i + 1 < n; ++i) {
-          const double ya = y[i], yb = y[i + 1];
-          if (up && std::max(ya, yb) + m2 > row.hi) refine(row, b, i, +1.0, bd);
-          if (down && std::min(ya, yb) - m2 < row.lo) refine(row, b, i, -1.0, bd);
-        }
+        if (up) refine_block(row, b, y, n, +1.0, m2, bd);
+        if (down) refine_block(row, b, y, n, -1.0, m2, bd);
       }
     }
     for (const Row& row : rows_) {
@@ -736,6 +732,21 @@ class FreeScan {
     }
   }
 
+  // Refines every stretch of block b (loaded, samples y) whose bound max(y_a, y_b) + m2 beats the
+  // row's largest (sign -1: smallest) so far: the stretches beside a sample above it less m2.
+  void refine_block(Row& row, long b, const double* y, long n, double sign, double m2, const Bounds& bd) {
+    const double& best = sign > 0 ? row.hi : row.lo;
+    double threshold = sign * best - m2;
+    long done = -1;  // stretches up to this one are done
+    for (long i = 0; i < n; ++i) {
+      if (!(sign * y[i] > threshold)) continue;
+      for (long j = std::max(i - 1, done + 1); j <= i && j + 1 < n; ++j)
+        if (std::max(sign * y[j], sign * y[j + 1]) + m2 > sign * best) refine(row, b, j, sign, bd);
+      done = i;
+      threshold = sign * best - m2;
+    }
+  }
+
   // Refines stretch i of block b, loaded (sign -1: the smallest): the Taylor polynomial about its
   // mid-point; first to degree 4 with the remainder R5 (a stretch whose quartic cannot beat the
   // extreme so far is done), then to degree kFreeTaylor, maximised.
@@ -744,26 +755,33 @@ class FreeScan {
     const std::size_t nm = static_cast<std::size_t>(nm_), K1 = kFreeTaylor + 1;
     const std::size_t zs = static_cast<std::size_t>(zstride_), zo = static_cast<std::size_t>(zoff_ + i);
     const double* c = coef(row);
-    for (std::size_t m = 0; m < nm; ++m) {  // d_m = sign C_m z_m e^{s_m h/2}
+    // d_m = sign C_m z_m e^{s_m h/2}: the mode's phasor at the mid-point; p_n = sum_m Re(d_m s_m^n / n!).
+    auto phasor = [&](std::size_t m, double& dr, double& di) {
       const double zr = zr_[m * zs + zo], zi = zi_[m * zs + zo];
       const double hr = half_[2 * m], hi = half_[2 * m + 1], cm = sign * c[m];
-      d_[2 * m] = cm * (zr * hr - zi * hi);
-      d_[2 * m + 1] = cm * (zr * hi + zi * hr);
-    }
-    std::array<double, kFreeTaylor + 1> p{};
-    auto coefficients = [&](std::size_t n0, std::size_t n1) {
-      for (std::size_t m = 0; m < nm; ++m) {
-        const double dr = d_[2 * m], di = d_[2 * m + 1];
-        const double* tr = &tre_[m * K1];
-        const double* ti = &tim_[m * K1];
-        for (std::size_t n = n0; n < n1; ++n) p[n] += dr * tr[n] - di * ti[n];
-      }
+      dr = cm * (zr * hr - zi * hi);
+      di = cm * (zr * hi + zi * hr);
     };
-    coefficients(0, 5);
+    std::array<double, kFreeTaylor + 1> p;
+    for (std::size_t n = 0; n < 5; ++n) p[n] = 0.0;
+    for (std::size_t m = 0; m < nm; ++m) {
+      double dr, di;
+      phasor(m, dr, di);
+      const double* tr = &tre_[m * K1];
+      const double* ti = &tim_[m * K1];
+      for (std::size_t n = 0; n < 5; ++n) p[n] += dr * tr[n] - di * ti[n];
+    }
     double& best = sign > 0 ? row.hi : row.lo;
     const double bs = sign * best, L = 0.5 * h_;
     if (quartic_bound(p.data(), L) + bd.r5 <= bs) return;
-    coefficients(5, K1);
+    for (std::size_t n = 5; n < K1; ++n) p[n] = 0.0;
+    for (std::size_t m = 0; m < nm; ++m) {
+      double dr, di;
+      phasor(m, dr, di);
+      const double* tr = &tre_[m * K1];
+      const double* ti = &tim_[m * K1];
+      for (std::size_t n = 5; n < K1; ++n) p[n] += dr * tr[n] - di * ti[n];
+    }
     best = sign * stretch_max(p.data(), L, bd.d3, bs);
   }
 
@@ -773,7 +791,7 @@ class FreeScan {
   long N_ = 0, nb_ = 0, block_n_ = 0, loaded_ = -1, zstride_ = 0, zoff_ = 0;
   bool keep_z_ = false, keep_y_ = false;
   std::vector<char> have_start_, have_block_;
-  std::vector<double> rot_, half_, tre_, tim_, wn_, decay_, zstart_, d_, coef_, bmax_, bmin_;
+  std::vector<double> rot_, half_, tre_, tim_, wn_, decay_, zstart_, coef_, bmax_, bmin_;
   RawBuffer zr_, zi_, y_, ys_;
   std::vector<Row> rows_;
 };
