@@ -107,6 +107,7 @@ void StaticBeam::prepare_polynomials() {
   // cubic): interpolate it exactly at a = 0, 1/3, 2/3, 1, then integrate.
   poly_.assign(static_cast<std::size_t>(k_) * (k_ + 1), {});
   ipoly_.assign(poly_.size(), {});
+  ipoly_by_support_.assign(4 * poly_.size(), 0.0);
   qstart_.assign(static_cast<std::size_t>(k_ + 1) * (k_ + 1), 0.0);
   Eigen::Matrix4d V;
   for (int r = 0; r < 4; ++r) {
@@ -127,11 +128,28 @@ void StaticBeam::prepare_polynomials() {
       auto& pc = poly_[static_cast<std::size_t>(sp) * (k_ + 1) + j];
       for (int q = 0; q < 4; ++q) pc[q] = c(q, j);
       ipoly_[static_cast<std::size_t>(sp) * (k_ + 1) + j] = {pc[0], pc[1] / 2, pc[2] / 3, pc[3] / 4};
+      for (int q = 0; q < 4; ++q)
+        ipoly_by_support_[(static_cast<std::size_t>(sp) * 4 + q) * (k_ + 1) + j] =
+            ipoly_[static_cast<std::size_t>(sp) * (k_ + 1) + j][static_cast<std::size_t>(q)];
       qstart_[static_cast<std::size_t>(sp + 1) * (k_ + 1) + j] =
           qstart_[static_cast<std::size_t>(sp) * (k_ + 1) + j] + pc[0] + pc[1] / 2 + pc[2] / 3 + pc[3] / 4;
     }
   }
 }
+
+namespace {
+// R_j += w (Q_j(ah) - Q_j(al)), Q_j(a) = qs_j + a (c0_j + a (c1_j + a (c2_j + a c3_j))) on the
+// spans of the pad's ends (coefficient q of support j at [q J + j]).
+void add_pad_span_integrals(int J, const double* __restrict qsl, const double* __restrict cl, double al,
+                            const double* __restrict qsh, const double* __restrict ch, double ah,
+                            double w, double* __restrict R) {
+  for (int j = 0; j < J; ++j) {
+    const double ql = qsl[j] + al * (cl[j] + al * (cl[J + j] + al * (cl[2 * J + j] + al * cl[3 * J + j])));
+    const double qh = qsh[j] + ah * (ch[j] + ah * (ch[J + j] + ah * (ch[2 * J + j] + ah * ch[3 * J + j])));
+    R[j] += w * (qh - ql);
+  }
+}
+}  // namespace
 
 void StaticBeam::add_pad_reactions(double Xc, double Lp, double share, double* R) const {
   const int J = k_ + 1;
@@ -159,15 +177,11 @@ void StaticBeam::add_pad_reactions(double Xc, double Lp, double share, double* R
   const double w = share / Lp;
   // The antiderivative c0 a + c1 a^2 / 2 + c2 a^3 / 3 + c3 a^4 / 4 from the span's start, with the
   // divided coefficients precomputed (a * c3 / 4 = a * (c3 / 4) exactly: a power of two).
-  const std::array<double, 4>* cl = ipoly_.data() + static_cast<std::size_t>(sl) * J;
-  const std::array<double, 4>* ch = ipoly_.data() + static_cast<std::size_t>(sh) * J;
-  const double* qsl = qstart_.data() + static_cast<std::size_t>(sl) * J;
-  const double* qsh = qstart_.data() + static_cast<std::size_t>(sh) * J;
-  for (int j = 0; j < J; ++j) {
-    const double ql = qsl[j] + al * (cl[j][0] + al * (cl[j][1] + al * (cl[j][2] + al * cl[j][3])));
-    const double qh = qsh[j] + ah * (ch[j][0] + ah * (ch[j][1] + ah * (ch[j][2] + ah * ch[j][3])));
-    R[j] += w * (qh - ql);
-  }
+  // Coefficient q of support j at [q J + j] (the loop over the supports vectorizes).
+  const double* cl = ipoly_by_support_.data() + static_cast<std::size_t>(sl) * 4 * J;
+  const double* ch = ipoly_by_support_.data() + static_cast<std::size_t>(sh) * 4 * J;
+  add_pad_span_integrals(J, qstart_.data() + static_cast<std::size_t>(sl) * J, cl, al,
+                         qstart_.data() + static_cast<std::size_t>(sh) * J, ch, ah, w, R);
 }
 
 // ---- ModalField ----
@@ -491,7 +505,6 @@ class FreeScan {
     zi_.resize(nm * static_cast<std::size_t>(zstride_));
     have_block_.assign(keep_z_ ? static_cast<std::size_t>(nb_) : 0, 0);
     y_.resize(static_cast<std::size_t>(keep_z_ ? N_ + 1 : kFreeBlock + 1));
-    d_.resize(2 * nm);
   }
 
   // Rows of C (rows x modes): vmax[r], vmin[r] come in with the extremes so far and go out with
@@ -522,11 +535,8 @@ class FreeScan {
         long n;
         const double* y = block_samples(q, b, n);
         const Bounds bd = bounds(row, b);
-        for (long i = 0; i + 1 < n; ++i) {
-          const double ya = y[i], yb = y[i + 1];
-          if (up && std::max(ya, yb) + m2 > row.hi) refine(row, b, i, +1.0, bd);
-          if (down && std::min(ya, yb) - m2 < row.lo) refine(row, b, i, -1.0, bd);
-        }
+        if (up) refine_block(row, b, y, n, +1.0, m2, bd);
+        if (down) refine_block(row, b, y, n, -1.0, m2, bd);
       }
     }
     for (const Row& row : rows_) {
@@ -742,6 +752,21 @@ class FreeScan {
     }
   }
 
+  // Refines every stretch of block b (loaded, samples y) whose bound max(y_a, y_b) + m2 beats the
+  // row's largest (sign -1: smallest) so far: the stretches beside a sample above it less m2.
+  void refine_block(Row& row, long b, const double* y, long n, double sign, double m2, const Bounds& bd) {
+    const double& best = sign > 0 ? row.hi : row.lo;
+    double threshold = sign * best - m2;
+    long done = -1;  // stretches up to this one are done
+    for (long i = 0; i < n; ++i) {
+      if (!(sign * y[i] > threshold)) continue;
+      for (long j = std::max(i - 1, done + 1); j <= i && j + 1 < n; ++j)
+        if (std::max(sign * y[j], sign * y[j + 1]) + m2 > sign * best) refine(row, b, j, sign, bd);
+      done = i;
+      threshold = sign * best - m2;
+    }
+  }
+
   // Refines stretch i of block b, loaded (sign -1: the smallest): the Taylor polynomial about its
   // mid-point; first to degree 4 with the remainder R5 (a stretch whose quartic cannot beat the
   // extreme so far is done), then to degree kFreeTaylor, maximised.
@@ -750,26 +775,33 @@ class FreeScan {
     const std::size_t nm = static_cast<std::size_t>(nm_), K1 = kFreeTaylor + 1;
     const std::size_t zs = static_cast<std::size_t>(zstride_), zo = static_cast<std::size_t>(zoff_ + i);
     const double* c = coef(row);
-    for (std::size_t m = 0; m < nm; ++m) {  // d_m = sign C_m z_m e^{s_m h/2}
+    // d_m = sign C_m z_m e^{s_m h/2}: the mode's phasor at the mid-point; p_n = sum_m Re(d_m s_m^n / n!).
+    auto phasor = [&](std::size_t m, double& dr, double& di) {
       const double zr = zr_[m * zs + zo], zi = zi_[m * zs + zo];
       const double hr = half_[2 * m], hi = half_[2 * m + 1], cm = sign * c[m];
-      d_[2 * m] = cm * (zr * hr - zi * hi);
-      d_[2 * m + 1] = cm * (zr * hi + zi * hr);
-    }
-    std::array<double, kFreeTaylor + 1> p{};
-    auto coefficients = [&](std::size_t n0, std::size_t n1) {
-      for (std::size_t m = 0; m < nm; ++m) {
-        const double dr = d_[2 * m], di = d_[2 * m + 1];
-        const double* tr = &tre_[m * K1];
-        const double* ti = &tim_[m * K1];
-        for (std::size_t n = n0; n < n1; ++n) p[n] += dr * tr[n] - di * ti[n];
-      }
+      dr = cm * (zr * hr - zi * hi);
+      di = cm * (zr * hi + zi * hr);
     };
-    coefficients(0, 5);
+    std::array<double, kFreeTaylor + 1> p;
+    for (std::size_t n = 0; n < 5; ++n) p[n] = 0.0;
+    for (std::size_t m = 0; m < nm; ++m) {
+      double dr, di;
+      phasor(m, dr, di);
+      const double* tr = &tre_[m * K1];
+      const double* ti = &tim_[m * K1];
+      for (std::size_t n = 0; n < 5; ++n) p[n] += dr * tr[n] - di * ti[n];
+    }
     double& best = sign > 0 ? row.hi : row.lo;
     const double bs = sign * best, L = 0.5 * h_;
     if (quartic_bound(p.data(), L) + bd.r5 <= bs) return;
-    coefficients(5, K1);
+    for (std::size_t n = 5; n < K1; ++n) p[n] = 0.0;
+    for (std::size_t m = 0; m < nm; ++m) {
+      double dr, di;
+      phasor(m, dr, di);
+      const double* tr = &tre_[m * K1];
+      const double* ti = &tim_[m * K1];
+      for (std::size_t n = 5; n < K1; ++n) p[n] += dr * tr[n] - di * ti[n];
+    }
     best = sign * stretch_max(p.data(), L, bd.d3, bs);
   }
 
@@ -779,7 +811,7 @@ class FreeScan {
   long N_ = 0, nb_ = 0, block_n_ = 0, loaded_ = -1, zstride_ = 0, zoff_ = 0;
   bool keep_z_ = false, keep_y_ = false;
   std::vector<char> have_start_, have_block_;
-  std::vector<double> rot_, half_, tre_, tim_, wn_, decay_, zstart_, d_, coef_, bmax_, bmin_;
+  std::vector<double> rot_, half_, tre_, tim_, wn_, decay_, zstart_, coef_, bmax_, bmin_;
   RawBuffer zr_, zi_, y_, ys_;
   std::vector<Row> rows_;
 };
@@ -1126,8 +1158,8 @@ void FieldEnvelope::add(const FieldSamples& s) {
   const std::vector<double>& w = field_.omega();
   // Deflection and moment at the stations.
   scan_extremes(P_, s.alpha, n, pmax_.data(), pmin_.data(), true, scratch_);
-  // The quasi-static response of the same loads: a_m = F_m / w_m^2 (also the reactions').
-  if (parts_.quasi_static || s.reactions_qs) {
+  // The quasi-static response of the same loads: a_m = F_m / w_m^2.
+  if (parts_.quasi_static) {
     fw_.resize(static_cast<std::size_t>(n) * nm);
     for (long i = 0; i < n; ++i)
       for (int m = 0; m < nm; ++m) {
@@ -1156,16 +1188,25 @@ void FieldEnvelope::add(const FieldSamples& s) {
   // remainder sum_m r_jm (a_m - F_m / w_m^2). Unrefined: a point load crossing a support puts a
   // kink (not a smooth peak) in their history, which a parabola would overshoot.
   if (!s.reactions_qs) return;
-  const Eigen::MatrixXd& Rm = field_.reaction();
+  const double* rm = field_.reaction().data();  // column-major: [m * J + j]
+  w2_.resize(static_cast<std::size_t>(nm));
+  for (int m = 0; m < nm; ++m) w2_[static_cast<std::size_t>(m)] = w[m] * w[m];
+  rv_.resize(static_cast<std::size_t>(J));
+  double* v = rv_.data();
   for (long i = 0; i < n; ++i) {
     const double* a = s.alpha + static_cast<std::size_t>(i) * nm;
-    const double* q = fw_.data() + static_cast<std::size_t>(i) * nm;
+    const double* f = s.force + static_cast<std::size_t>(i) * nm;
     const double* rqs = s.reactions_qs + static_cast<std::size_t>(i) * J;
+    // v_j = R_qs,j + sum_m r_jm (a_m - F_m / w_m^2), the modes in order for every support.
+    for (long j = 0; j < J; ++j) v[j] = rqs[j];
+    for (int m = 0; m < nm; ++m) {
+      const double d = a[m] - f[m] / w2_[static_cast<std::size_t>(m)];
+      const double* rc = rm + static_cast<std::size_t>(m) * J;
+      for (long j = 0; j < J; ++j) v[j] += rc[j] * d;
+    }
     for (long j = 0; j < J; ++j) {
-      double v = rqs[j];
-      for (int m = 0; m < nm; ++m) v += Rm(j, m) * (a[m] - q[m]);
-      rmax_[j] = std::max(rmax_[j], v);
-      rmin_[j] = std::min(rmin_[j], v);
+      rmax_[j] = std::max(rmax_[j], v[j]);
+      rmin_[j] = std::min(rmin_[j], v[j]);
       rstatic_[j] = std::max(rstatic_[j], rqs[j]);
     }
   }
