@@ -91,3 +91,47 @@ void BM_PartialCaseWithFullField(benchmark::State& state) {
 }
 BENCHMARK(BM_PartialCaseWithFullField)->Unit(benchmark::kMicrosecond);
 }  // namespace
+
+namespace {
+// Issue 10: the cost of the deck acceleration against the mode cutoff (modes_up_to as a multiple
+// of f*: with f* = 3 Hz, 10 f* is the codes' 30 Hz), the reference case with and
+// without the field (envelopes, reactions, deck acceleration, phi_dyn); counter: modes used.
+void BM_PartialDeckAccelCutoff(benchmark::State& state) {
+  const double cutoff = static_cast<double>(state.range(0));
+  guideway::PartialProblem p = reference_case(3, guideway::modes_for_cutoff(3, cutoff, 150));
+  // field 0: none; 1: every part; 2: envelopes and reactions only (no deck acceleration, no
+  // phi_dyn): the deck acceleration's cost is field 1 less field 2.
+  p.field = state.range(1) != 0;
+  p.field_parts.quasi_static = p.field_parts.deck_accel = state.range(1) != 2;
+  for (auto _ : state) benchmark::DoNotOptimize(guideway::solve_partial(p));
+  state.counters["modes"] = p.modes;
+}
+BENCHMARK(BM_PartialDeckAccelCutoff)
+    ->ArgNames({"cutoff_fstar", "field"})
+    ->Args({2, 0})->Args({2, 1})->Args({2, 2})->Args({5, 0})->Args({5, 1})->Args({5, 2})
+    ->Args({10, 0})->Args({10, 1})->Args({10, 2})->Args({15, 0})->Args({15, 1})->Args({15, 2})
+    ->Args({20, 0})->Args({20, 1})->Args({20, 2})
+    ->Unit(benchmark::kMicrosecond);
+}  // namespace
+
+namespace {
+// Issue 10: the cost of the pier options on the reference case with the field: rigid supports
+// (0), piers driven one way by the support reactions (1), and pier_feedback (2: the support
+// motions act back on the chain). The piers are of the order of the default reinforced-concrete
+// column on the Table 4.4 span (kappa = k_p y*/W ~ 400, tests/unit/test_pier.cpp; mu = 0.03,
+// zeta = 0.015, pier.h); the cost hardly depends on their values.
+void BM_PartialPiers(benchmark::State& state) {
+  guideway::PartialProblem p = reference_case(3, 3);
+  p.field = true;
+  if (state.range(0) > 0) {
+    guideway::PierGroups piers;
+    piers.kappa = 400.0;
+    piers.mu = 0.03;
+    piers.zeta = 0.015;
+    p.piers = piers;
+    p.pier_feedback = state.range(0) == 2;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(guideway::solve_partial(p));
+}
+BENCHMARK(BM_PartialPiers)->ArgName("piers")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+}  // namespace

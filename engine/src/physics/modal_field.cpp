@@ -430,7 +430,7 @@ namespace {
 // D2_r / 8. Rounding: a sample is a sum of nm products, off by at most nm eps S_r with
 // S_r = sum_m |C_rm| max_i |X_m,i|; a slack of 1e-12 (S_r (1 + l^2) + |threshold|) covers that and
 // the rounding of the bounds (for nm up to thousands of modes).
-constexpr long kStride = 8;
+constexpr long kStride = 16;  // 8 costs the same instructions and twice the scratch (callgrind, perf)
 constexpr long kDenseRows = 8;  // up to this many rows, every sample is evaluated
 
 // hi = y > hi ? y : hi and lo = y < lo ? y : lo elementwise, with ihi / ilo = at where they
