@@ -522,7 +522,7 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
   // Coarse columns 0, s, 2s, ... and the last one; stretch j runs from col(j) to col(j + 1).
   const long nc = (n - 1 + kStride - 1) / kStride + 1, ns = nc - 1, words = (R + 63) / 64;
   auto col = [&](long j) { return std::min(j * kStride, n - 1); };
-  double* Yc = scratch.doubles(static_cast<std::size_t>(R * nc + 13 * R + 2 * nm * ns + 3 * nm));  // [j * R + r]
+  double* Yc = scratch.doubles(static_cast<std::size_t>(R * nc + 13 * R + 2 * nm * ns + 4 * nm));  // [j * R + r]
   long* ihi = scratch.longs(static_cast<std::size_t>(2 * R));  // per row: the first largest / smallest sample
   long* ilo = ihi + R;
   double* hi = Yc + R * nc;  // per row: the largest / smallest sample so far
@@ -543,6 +543,7 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
   double* g1 = d2 + nm * ns;  // per mode: over the whole series
   double* g2 = g1 + nm;
   double* xa = g2 + nm;
+  double* cr = xa + nm;  // the coefficients of the row being evaluated
   for (long j = 0; j < nc; ++j) column(col(j), Yc + j * R);
   for (long m = 0; m < nm; ++m) {
     const double* x = X + m;
@@ -620,12 +621,18 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
         const double top = std::min(mid + p1 * l1, std::max(ya[r], yb[r]) + p2 * l2) + s;
         const double bottom = std::max(mid - p1 * l1, std::min(ya[r], yb[r]) - p2 * l2) - s;
         if (!(top > thr_hi[r]) && !(bottom < thr_lo[r])) continue;
-        const long q = r;
+        // Every sample of the stretch (value()'s sum, in its order), the extremes in registers.
+        for (long m = 0; m < nm; ++m) cr[m] = c[m * R + r];
+        double h = hi[r], lw = lo[r];
+        long ih = ihi[r], il = ilo[r];
         for (long i = a + 1; i < b; ++i) {
-          const double y = value(r, i);
-          if (y > hi[r] || (y == hi[r] && i < ihi[q])) hi[r] = y, ihi[q] = i;
-          if (y < lo[r] || (y == lo[r] && i < ilo[q])) lo[r] = y, ilo[q] = i;
+          const double* x = X + i * nm;
+          double y = cr[0] * x[0];
+          for (long m = 1; m < nm; ++m) y += cr[m] * x[m];
+          if (y > h || (y == h && i < ih)) h = y, ih = i;
+          if (y < lw || (y == lw && i < il)) lw = y, il = i;
         }
+        hi[r] = h, lo[r] = lw, ihi[r] = ih, ilo[r] = il;
         thr_hi[r] = std::max(thr_hi[r], hi[r]);
         thr_lo[r] = std::min(thr_lo[r], lo[r]);
       }
