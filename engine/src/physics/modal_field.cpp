@@ -647,6 +647,30 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
     if (!(lo[r] > floor_lo[r])) vmin[r] = std::min(vmin[r], refine(r, ilo[q], lo[r]));
   }
 }
+
+// Support reactions at n samples by mode acceleration, v_j = R_qs,j + sum_m r_jm (a_m - F_m / w_m^2)
+// (the modes in order for every support), into the running extremes.
+void reaction_extremes(long n, int nm, long J, const double* __restrict alpha,
+                       const double* __restrict force, const double* __restrict rqs_all,
+                       const double* __restrict rm, const double* __restrict w2, double* __restrict v,
+                       double* __restrict rmax, double* __restrict rmin, double* __restrict rstatic) {
+  for (long i = 0; i < n; ++i) {
+    const double* a = alpha + static_cast<std::size_t>(i) * nm;
+    const double* f = force + static_cast<std::size_t>(i) * nm;
+    const double* rqs = rqs_all + static_cast<std::size_t>(i) * J;
+    for (long j = 0; j < J; ++j) v[j] = rqs[j];
+    for (int m = 0; m < nm; ++m) {
+      const double d = a[m] - f[m] / w2[m];
+      const double* rc = rm + static_cast<std::size_t>(m) * J;
+      for (long j = 0; j < J; ++j) v[j] += rc[j] * d;
+    }
+    for (long j = 0; j < J; ++j) {
+      rmax[j] = std::max(rmax[j], v[j]);
+      rmin[j] = std::min(rmin[j], v[j]);
+      rstatic[j] = std::max(rstatic[j], rqs[j]);
+    }
+  }
+}
 }  // namespace
 
 FieldEnvelope::FieldEnvelope(const ModalField& field, double xi, FieldParts parts)
@@ -727,23 +751,8 @@ void FieldEnvelope::add(const FieldSamples& s) {
   for (int m = 0; m < nm; ++m) w2_[static_cast<std::size_t>(m)] = w[m] * w[m];
   rv_.resize(static_cast<std::size_t>(J));
   double* v = rv_.data();
-  for (long i = 0; i < n; ++i) {
-    const double* a = s.alpha + static_cast<std::size_t>(i) * nm;
-    const double* f = s.force + static_cast<std::size_t>(i) * nm;
-    const double* rqs = s.reactions_qs + static_cast<std::size_t>(i) * J;
-    // v_j = R_qs,j + sum_m r_jm (a_m - F_m / w_m^2), the modes in order for every support.
-    for (long j = 0; j < J; ++j) v[j] = rqs[j];
-    for (int m = 0; m < nm; ++m) {
-      const double d = a[m] - f[m] / w2_[static_cast<std::size_t>(m)];
-      const double* rc = rm + static_cast<std::size_t>(m) * J;
-      for (long j = 0; j < J; ++j) v[j] += rc[j] * d;
-    }
-    for (long j = 0; j < J; ++j) {
-      rmax_[j] = std::max(rmax_[j], v[j]);
-      rmin_[j] = std::min(rmin_[j], v[j]);
-      rstatic_[j] = std::max(rstatic_[j], rqs[j]);
-    }
-  }
+  reaction_extremes(n, nm, J, s.alpha, s.force, s.reactions_qs, rm, w2_.data(), v, rmax_.data(),
+                    rmin_.data(), rstatic_.data());
 }
 
 void FieldEnvelope::add_free_vibration(const FreeVibration& fv, double duration, double dtau) {
