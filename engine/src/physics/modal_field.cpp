@@ -486,6 +486,24 @@ void flag_outside(const double* y, long R, const double* above, const double* be
   }
 }
 
+// Samples a < i < b of one row (coefficients cr, sum_m cr_m X(m, i) in the order of the modes)
+// into its first largest / smallest sample so far; NM > 0: nm = NM at compile time.
+template <int NM>
+void stretch_extremes(const double* __restrict X, long nm, const double* __restrict cr, long a, long b,
+                      double& hi, double& lo, long& ihi, long& ilo) {
+  const long count = NM > 0 ? NM : nm;
+  double h = hi, lw = lo;
+  long ih = ihi, il = ilo;
+  for (long i = a + 1; i < b; ++i) {
+    const double* x = X + i * count;
+    double y = cr[0] * x[0];
+    for (long m = 1; m < count; ++m) y += cr[m] * x[m];
+    if (y > h || (y == h && i < ih)) h = y, ih = i;
+    if (y < lw || (y == lw && i < il)) lw = y, il = i;
+  }
+  hi = h, lo = lw, ihi = ih, ilo = il;
+}
+
 void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vmax, double* vmin,
                    bool refined, ScanScratch& scratch) {
   const long R = C.rows(), nm = C.cols();
@@ -505,14 +523,18 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
     return curv != 0 ? y1 - (y0 - y2) * (y0 - y2) / (8.0 * curv) : y1;
   };
   if (R <= kDenseRows || n <= 2 * kStride) {
-    // Every sample, row by row.
+    // Every sample, row by row (samples 1 .. n-1 after sample 0: no tie beats an earlier one).
+    double* cr = scratch.doubles(static_cast<std::size_t>(nm));
     for (long r = 0; r < R; ++r) {
       double h = value(r, 0), l = h;
       long ih = 0, il = 0;
-      for (long i = 1; i < n; ++i) {
-        const double y = value(r, i);
-        if (y > h) h = y, ih = i;
-        if (y < l) l = y, il = i;
+      for (long m = 0; m < nm; ++m) cr[m] = c[m * R + r];
+      switch (nm) {
+        case 1: stretch_extremes<1>(X, 1, cr, 0, n, h, l, ih, il); break;
+        case 2: stretch_extremes<2>(X, 2, cr, 0, n, h, l, ih, il); break;
+        case 3: stretch_extremes<3>(X, 3, cr, 0, n, h, l, ih, il); break;
+        case 4: stretch_extremes<4>(X, 4, cr, 0, n, h, l, ih, il); break;
+        default: stretch_extremes<0>(X, nm, cr, 0, n, h, l, ih, il); break;
       }
       vmax[r] = std::max(vmax[r], refine(r, ih, h));
       vmin[r] = std::min(vmin[r], refine(r, il, l));
@@ -623,16 +645,13 @@ void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vm
         if (!(top > thr_hi[r]) && !(bottom < thr_lo[r])) continue;
         // Every sample of the stretch (value()'s sum, in its order), the extremes in registers.
         for (long m = 0; m < nm; ++m) cr[m] = c[m * R + r];
-        double h = hi[r], lw = lo[r];
-        long ih = ihi[r], il = ilo[r];
-        for (long i = a + 1; i < b; ++i) {
-          const double* x = X + i * nm;
-          double y = cr[0] * x[0];
-          for (long m = 1; m < nm; ++m) y += cr[m] * x[m];
-          if (y > h || (y == h && i < ih)) h = y, ih = i;
-          if (y < lw || (y == lw && i < il)) lw = y, il = i;
+        switch (nm) {  // the sum unrolled for the usual mode counts
+          case 1: stretch_extremes<1>(X, 1, cr, a, b, hi[r], lo[r], ihi[r], ilo[r]); break;
+          case 2: stretch_extremes<2>(X, 2, cr, a, b, hi[r], lo[r], ihi[r], ilo[r]); break;
+          case 3: stretch_extremes<3>(X, 3, cr, a, b, hi[r], lo[r], ihi[r], ilo[r]); break;
+          case 4: stretch_extremes<4>(X, 4, cr, a, b, hi[r], lo[r], ihi[r], ilo[r]); break;
+          default: stretch_extremes<0>(X, nm, cr, a, b, hi[r], lo[r], ihi[r], ilo[r]); break;
         }
-        hi[r] = h, lo[r] = lw, ihi[r] = ih, ilo[r] = il;
         thr_hi[r] = std::max(thr_hi[r], hi[r]);
         thr_lo[r] = std::min(thr_lo[r], lo[r]);
       }
