@@ -5,7 +5,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -417,26 +416,13 @@ double quartic_bound(const double* p, double L) {
   return q(t) + d * d / (2.0 * kappa);
 }
 
-// The scan of one free vibration over [0, duration], for any number of coefficient matrices.
-// The phasors of every coarse sample are kept when they are few (kFreeKeep values a mode), and
-// each row's coarse samples likewise (kFreeKeep values in all); otherwise a block is recomputed
-// when it is needed again.
-constexpr long kFreeKeep = 1L << 16;
-
-// Doubles that are written before they are read: not zero-filled (a vector's resize is).
-class RawBuffer {
- public:
-  void resize(std::size_t n) {
-    if (n > capacity_) p_ = std::make_unique_for_overwrite<double[]>(n), capacity_ = n;
-  }
-  double& operator[](std::size_t i) { return p_[i]; }
-  const double& operator[](std::size_t i) const { return p_[i]; }
-  double* data() { return p_.get(); }
-
- private:
-  std::unique_ptr<double[]> p_;
-  std::size_t capacity_ = 0;
-};
+// The scan of one free vibration over [0, duration], for any number of coefficient matrices: one
+// pass over blocks of kFreeBlock stretches, every row of a block screened and refined against its
+// extremes so far. Its buffers are a block long: a case allocates no more than a few KiB here
+// (whole-duration buffers of 40-250 KiB made the heap's top grow and shrink every case, which on
+// this machine doubled the wall-clock time of BM_PartialCaseWithField for fewer instructions).
+constexpr std::size_t kFreeArena = 4096;     // doubles: the buffers of up to 38 modes
+constexpr std::size_t kFreeArenaRows = 512;  // rows
 
 class FreeScan {
  public:
@@ -447,12 +433,13 @@ class FreeScan {
     N_ = std::max(1L, static_cast<long>(std::ceil(duration * w_max * kFreeCoarse / (2.0 * kPi))));
     h_ = duration / static_cast<double>(N_);
     nb_ = (N_ + kFreeBlock - 1) / kFreeBlock;
-    const std::size_t nm = static_cast<std::size_t>(nm_), K1 = kFreeTaylor + 1;
-    rot_.resize(2 * nm);
-    half_.resize(2 * nm);
-    tre_.resize(nm * K1);
-    tim_.resize(nm * K1);
-    wn_.resize(nm * kPowers);
+    const std::size_t nm = static_cast<std::size_t>(nm_), K1 = kFreeTaylor + 1, B1 = kFreeBlock + 1;
+    const std::size_t need = nm * (2 + 2 + 2 * K1 + kPowers + 1 + 2 + 2 * B1) + B1;
+    double* next = need <= arena_.size() ? arena_.data() : (heap_.resize(need), heap_.data());
+    auto take = [&next](std::size_t n) { double* p = next; next += n; return p; };
+    rot_ = take(2 * nm), half_ = take(2 * nm), tre_ = take(nm * K1), tim_ = take(nm * K1);
+    wn_ = take(nm * kPowers), decay_ = take(nm), zstart_ = take(2 * nm);
+    zr_ = take(nm * B1), zi_ = take(nm * B1), y_ = take(B1);
     for (std::size_t m = 0; m < nm; ++m) {
       const std::complex<double> s = fv.exponent()[m];
       const std::complex<double> r = std::exp(s * h_), hr = std::exp(s * (0.5 * h_));
@@ -468,58 +455,51 @@ class FreeScan {
       double wp = 1.0;
       for (std::size_t q = 0; q < kPowers; ++q, wp *= w) wn_[m * kPowers + q] = wp;
     }
-    // Amplitudes at the block starts: |a_m(tau)| <= A_m e^{-xi w_m tau_b} for tau >= tau_b.
-    decay_.resize(static_cast<std::size_t>(nb_) * nm);
-    for (long b = 0; b < nb_; ++b)
-      for (std::size_t m = 0; m < nm; ++m) {
-        const int q = static_cast<int>(m);
-        const double rate = fv.xi() * fv.omega(q);
-        decay_[static_cast<std::size_t>(b) * nm + m] =
-            fv.amplitude(q) * (rate > 0 ? std::exp(-rate * tau(b * kFreeBlock)) : 1.0);
-      }
-    zstart_.resize(2 * nm * static_cast<std::size_t>(nb_ + 1));
-    have_start_.assign(static_cast<std::size_t>(nb_ + 1), 0);
-    keep_z_ = N_ + 1 <= kFreeKeep;
-    zstride_ = keep_z_ ? N_ + 1 : kFreeBlock + 1;
-    zr_.resize(nm * static_cast<std::size_t>(zstride_));
-    zi_.resize(nm * static_cast<std::size_t>(zstride_));
-    have_block_.assign(keep_z_ ? static_cast<std::size_t>(nb_) : 0, 0);
-    y_.resize(static_cast<std::size_t>(keep_z_ ? N_ + 1 : kFreeBlock + 1));
   }
+  FreeScan(const FreeScan&) = delete;
+  FreeScan& operator=(const FreeScan&) = delete;
 
   // Rows of C (rows x modes): vmax[r], vmin[r] come in with the extremes so far and go out with
   // the free vibration's counted.
   void extremes(const Eigen::MatrixXd& C, double* vmax, double* vmin) {
     if (C.rows() == 0 || N_ == 0) return;
-    select_rows(C, vmax, vmin);
-    if (rows_.empty()) return;
-    keep_y_ = static_cast<long>(rows_.size()) * (N_ + 1) <= kFreeKeep;
-    ys_.resize(keep_y_ ? rows_.size() * static_cast<std::size_t>(N_ + 1) : 0);
-    coarse_pass();
-    // Refinements: the stretches beside each row's largest (smallest) sample first (the best
-    // threshold), then every block and stretch whose bound can still beat it.
-    for (std::size_t q = 0; q < rows_.size(); ++q) {
-      if (rows_[q].up && rows_[q].bhi >= 0) refine_around(q, rows_[q].bhi, +1.0);
-      if (rows_[q].down && rows_[q].blo >= 0) refine_around(q, rows_[q].blo, -1.0);
-    }
-    const std::size_t nb = static_cast<std::size_t>(nb_);
+    C_ = C.data();
+    R_ = C.rows();
+    select_rows(vmax, vmin);
     const double g = 0.125 * h_ * h_;
-    for (long b = 0; b < nb_; ++b) {
-      for (std::size_t q = 0; q < rows_.size(); ++q) {
+    for (long b = 0; b < nb_ && nrows_ > 0; ++b) {
+      load_block(b);
+      bool any = false;
+      for (long q = 0; q < nrows_; ++q) {
         Row& row = rows_[q];
-        if (b >= row.stop) continue;
-        const double m2 = g * bound(row, b, 2);
-        const std::size_t o = q * nb + static_cast<std::size_t>(b);
-        const bool up = row.up && bmax_[o] + m2 > row.hi, down = row.down && bmin_[o] - m2 < row.lo;
+        if (row.stopped) continue;
+        // From here on |y| <= D_0: a row whose extremes it cannot beat is done.
+        if (b > 0 && fv_.xi() > 0) {
+          const double B = bound(row, 0);
+          if (!(B > row.hi) && !(-B < row.lo)) {
+            row.stopped = true;
+            continue;
+          }
+        }
+        any = true;
+        const long n = block_n_;
+        compute_samples(row, y_);
+        const double* y = y_;
+        double bh = y[0], bl = y[0];
+        for (long i = 1; i < n; ++i) bh = std::max(bh, y[i]), bl = std::min(bl, y[i]);
+        row.hi = std::max(row.hi, bh);
+        row.lo = std::min(row.lo, bl);
+        const double m2 = g * bound(row, 2);
+        const bool up = row.up && bh + m2 > row.hi, down = row.down && bl - m2 < row.lo;
         if (!up && !down) continue;
-        long n;
-        const double* y = block_samples(q, b, n);
-        const Bounds bd = bounds(row, b);
-        if (up) refine_block(row, b, y, n, +1.0, m2, bd);
-        if (down) refine_block(row, b, y, n, -1.0, m2, bd);
+        const Bounds bd = bounds(row);
+        if (up) refine_block(row, y, n, +1.0, m2, bd);
+        if (down) refine_block(row, y, n, -1.0, m2, bd);
       }
+      if (!any) break;
     }
-    for (const Row& row : rows_) {
+    for (long q = 0; q < nrows_; ++q) {
+      const Row& row = rows_[q];
       vmax[row.r] = std::max(vmax[row.r], row.hi);
       vmin[row.r] = std::min(vmin[row.r], row.lo);
     }
@@ -531,30 +511,29 @@ class FreeScan {
   struct Row {
     long r = 0;
     bool up = false, down = false;  // the largest / smallest can still be beaten
+    bool stopped = false;           // the bound can no longer beat hi, lo
     double hi = 0, lo = 0;          // extremes so far (the incoming ones included)
-    long bhi = -1, blo = -1;        // blocks of the largest / smallest sample (-1: none beat)
-    long stop = 0;                  // first block not sampled (the bound cannot beat hi, lo)
   };
   struct Bounds {
     double d3 = 0, r5 = 0;  // |y'''| and the fifth-order Taylor remainder over half a stretch
   };
 
   double tau(long j) const { return static_cast<double>(j) * h_; }
-  const double* coef(const Row& row) const { return &coef_[static_cast<std::size_t>(row.r * nm_)]; }
+  // Coefficient m of row r: C(r, m), column-major.
+  double coef(const Row& row, long m) const { return C_[m * R_ + row.r]; }
 
   // The rows that can beat their extremes; the closed form for one frequency.
-  void select_rows(const Eigen::MatrixXd& C, double* vmax, double* vmin) {
-    const long R = C.rows();
-    rows_.clear();
-    coef_.resize(static_cast<std::size_t>(R * nm_));
-    for (long r = 0; r < R; ++r) {
-      double* c = &coef_[static_cast<std::size_t>(r * nm_)];
+  void select_rows(double* vmax, double* vmin) {
+    nrows_ = 0;
+    rows_ = row_arena_.data();
+    if (static_cast<std::size_t>(R_) > row_arena_.size()) row_heap_.resize(static_cast<std::size_t>(R_)), rows_ = row_heap_.data();
+    for (long r = 0; r < R_; ++r) {
+      const double* c = C_ + r;  // c[m * R_] = C(r, m)
       double b0 = 0;
       bool one_frequency = true;
       int first = -1;
       for (int m = 0; m < nm_; ++m) {
-        c[m] = C(r, m);
-        const double b = std::abs(c[m]) * fv_.amplitude(m);
+        const double b = std::abs(c[m * R_]) * fv_.amplitude(m);
         b0 += b;
         if (b != 0) {
           if (first < 0) first = m;
@@ -570,7 +549,7 @@ class FreeScan {
         const int f = first < 0 ? 0 : first;
         std::complex<double> D = 0.0;
         for (int m = 0; m < nm_; ++m)
-          if (fv_.omega(m) == fv_.omega(f)) D += c[m] * fv_.phasor()[static_cast<std::size_t>(m)];
+          if (fv_.omega(m) == fv_.omega(f)) D += c[m * R_] * fv_.phasor()[static_cast<std::size_t>(m)];
         const std::complex<double> s = fv_.exponent()[static_cast<std::size_t>(f)];
         if (row.up) vmax[r] = std::max(vmax[r], crest_max(D, s, T_));
         if (row.down) vmin[r] = std::min(vmin[r], -crest_max(-D, s, T_));
@@ -578,187 +557,95 @@ class FreeScan {
       }
       row.hi = vmax[r];
       row.lo = vmin[r];
-      row.stop = nb_;
-      rows_.push_back(row);
+      rows_[nrows_++] = row;
     }
   }
 
-  // Coarse samples of every row, block by block (undamped, with the phasors kept: every block at
-  // once): the extremes of each block and of the row.
-  void coarse_pass() {
-    const std::size_t nb = static_cast<std::size_t>(nb_), N1 = static_cast<std::size_t>(N_ + 1);
-    bmax_.assign(rows_.size() * nb, 0.0);
-    bmin_.assign(bmax_.size(), 0.0);
-    auto extremes_of = [&](std::size_t q, long b, const double* y, long n) {
-      Row& row = rows_[q];
-      double bh = y[0], bl = y[0];
-      for (long i = 1; i < n; ++i) bh = std::max(bh, y[i]), bl = std::min(bl, y[i]);
-      bmax_[q * nb + static_cast<std::size_t>(b)] = bh;
-      bmin_[q * nb + static_cast<std::size_t>(b)] = bl;
-      if (bh > row.hi) row.hi = bh, row.bhi = b;
-      if (bl < row.lo) row.lo = bl, row.blo = b;
-    };
-    if (keep_z_ && !(fv_.xi() > 0)) {
-      for (long b = 0; b < nb_; ++b) load_block(b);
-      for (std::size_t q = 0; q < rows_.size(); ++q) {
-        double* y = keep_y_ ? &ys_[q * N1] : y_.data();
-        compute_samples(rows_[q], 0, N_ + 1, y);
-        for (long b = 0; b < nb_; ++b) {
-          const long j0 = b * kFreeBlock;
-          extremes_of(q, b, y + j0, std::min(N_, j0 + kFreeBlock) - j0 + 1);
-        }
-      }
-      return;
-    }
-    for (long b = 0; b < nb_; ++b) {
-      bool any = false;
-      for (std::size_t q = 0; q < rows_.size(); ++q) {
-        Row& row = rows_[q];
-        if (b >= row.stop) continue;
-        if (b > 0 && fv_.xi() > 0) {
-          const double B = bound(row, b, 0);
-          if (!(B > row.hi) && !(-B < row.lo)) {
-            row.stop = b;
-            continue;
-          }
-        }
-        any = true;
-        load_block(b);
-        double* y = keep_y_ ? &ys_[q * N1 + static_cast<std::size_t>(b * kFreeBlock)] : y_.data();
-        compute_samples(row, zoff_, block_n_, y);
-        extremes_of(q, b, y, block_n_);
-      }
-      if (!any) break;
-    }
-  }
-
-  // sum_m |C_m| A_m w_m^n e^{-xi w_m tau_b}: bounds |y^(n)| from block b on.
-  double bound(const Row& row, long b, std::size_t n) const {
-    const double* c = coef(row);
-    const double* d = &decay_[static_cast<std::size_t>(b * nm_)];
+  // sum_m |C_m| A_m w_m^n e^{-xi w_m tau_b} (tau_b: the loaded block's start): bounds |y^(n)|
+  // from there on.
+  double bound(const Row& row, std::size_t n) const {
     double s = 0;
-    for (int m = 0; m < nm_; ++m) s += std::abs(c[m]) * d[m] * wn_[static_cast<std::size_t>(m) * kPowers + n];
+    for (int m = 0; m < nm_; ++m)
+      s += std::abs(coef(row, m)) * decay_[static_cast<std::size_t>(m)] * wn_[static_cast<std::size_t>(m) * kPowers + n];
     return s * (1.0 + 1e-12);
   }
-  Bounds bounds(const Row& row, long b) const {
+  Bounds bounds(const Row& row) const {
     const double L = 0.5 * h_;
     Bounds bd;
-    bd.d3 = bound(row, b, 3);
-    bd.r5 = bound(row, b, 5) * L * L * L * L * L / 120.0;
+    bd.d3 = bound(row, 3);
+    bd.r5 = bound(row, 5) * L * L * L * L * L / 120.0;
     return bd;
   }
 
-  // Phasors c_m e^{s_m tau} at the samples of block b (zr_, zi_ from zoff_, mode stride
-  // zstride_): the block's start from the previous block's end (the closed form every 16 blocks
-  // and wherever it is not known), then rotated by e^{s h}: 1e-16 of the amplitude a rotation.
+  // Phasors c_m e^{s_m tau} at the samples of block b (blocks in order): the start from the
+  // previous block's end (the closed form every 16 blocks), then rotated by e^{s h}, 1e-16 of
+  // the amplitude a rotation; and the amplitudes A_m e^{-xi w_m tau_b} at its start.
   void load_block(long b) {
+    const std::size_t nm = static_cast<std::size_t>(nm_), B1 = kFreeBlock + 1;
     const long j0 = b * kFreeBlock, n = std::min(N_, j0 + kFreeBlock) - j0 + 1;
-    block_n_ = n;
-    zoff_ = keep_z_ ? j0 : 0;
-    if (b == loaded_ || (keep_z_ && have_block_[static_cast<std::size_t>(b)])) return;
-    const std::size_t nm = static_cast<std::size_t>(nm_), ub = static_cast<std::size_t>(b);
-    double* zs = &zstart_[2 * nm * ub];
-    if (!have_start_[ub])
-      for (std::size_t m = 0; m < nm; ++m) {
-        const std::complex<double> z = fv_.phasor()[m] * std::exp(fv_.exponent()[m] * tau(j0));
-        zs[2 * m] = z.real(), zs[2 * m + 1] = z.imag();
-      }
-    have_start_[ub] = 1;
-    const bool chain = !have_start_[ub + 1] && (b + 1) % 16 != 0;
-    double* next = &zstart_[2 * nm * (ub + 1)];
     for (std::size_t m = 0; m < nm; ++m) {
-      double re = zs[2 * m], im = zs[2 * m + 1];
+      if (b % 16 == 0) {
+        const std::complex<double> z = fv_.phasor()[m] * std::exp(fv_.exponent()[m] * tau(j0));
+        zstart_[2 * m] = z.real(), zstart_[2 * m + 1] = z.imag();
+      }
+      double re = zstart_[2 * m], im = zstart_[2 * m + 1];
       const double rr = rot_[2 * m], ri = rot_[2 * m + 1];
-      double* zr = &zr_[m * static_cast<std::size_t>(zstride_) + static_cast<std::size_t>(zoff_)];
-      double* zi = &zi_[m * static_cast<std::size_t>(zstride_) + static_cast<std::size_t>(zoff_)];
+      double* zr = &zr_[m * B1];
+      double* zi = &zi_[m * B1];
       for (long i = 0; i < n; ++i) {
         zr[i] = re, zi[i] = im;
         const double t = re * rr - im * ri;
         im = re * ri + im * rr;
         re = t;
       }
-      if (chain) next[2 * m] = zr[n - 1], next[2 * m + 1] = zi[n - 1];
+      zstart_[2 * m] = zr[n - 1], zstart_[2 * m + 1] = zi[n - 1];  // the next block's start
+      const int q = static_cast<int>(m);
+      const double rate = fv_.xi() * fv_.omega(q);
+      decay_[m] = fv_.amplitude(q) * (rate > 0 ? std::exp(-rate * tau(j0)) : 1.0);
     }
-    if (chain) have_start_[ub + 1] = 1;
-    if (keep_z_) have_block_[ub] = 1;
-    loaded_ = b;
+    block_n_ = n;
   }
 
-  // The row's samples j0 .. j0 + n - 1 of the phasors in zr_ (j0: from the start of the loaded
-  // ones) into y.
-  void compute_samples(const Row& row, long j0, long n, double* __restrict y) const {
-    const double* c = coef(row);
+  // The row's samples in the loaded block into y.
+  void compute_samples(const Row& row, double* __restrict y) const {
     const int nm = nm_;
-    const std::size_t zs = static_cast<std::size_t>(zstride_), zo = static_cast<std::size_t>(j0);
-    const double c0 = c[0];
-    const double* __restrict z0 = &zr_[zo];
+    const long n = block_n_;
+    const std::size_t B1 = kFreeBlock + 1;
+    const double c0 = coef(row, 0);
+    const double* __restrict z0 = zr_;
     for (long i = 0; i < n; ++i) y[i] = c0 * z0[i];
     for (int m = 1; m < nm; ++m) {
-      const double cm = c[m];
-      const double* __restrict zm = &zr_[static_cast<std::size_t>(m) * zs + zo];
+      const double cm = coef(row, m);
+      const double* __restrict zm = &zr_[static_cast<std::size_t>(m) * B1];
       for (long i = 0; i < n; ++i) y[i] += cm * zm[i];
     }
   }
 
-  // Row q's samples of block b (kept, or computed again), with block b loaded.
-  const double* block_samples(std::size_t q, long b, long& n) {
-    load_block(b);
-    n = block_n_;
-    if (keep_y_ && b < rows_[q].stop)
-      return &ys_[q * static_cast<std::size_t>(N_ + 1) + static_cast<std::size_t>(b * kFreeBlock)];
-    compute_samples(rows_[q], zoff_, block_n_, y_.data());
-    return y_.data();
-  }
-
-  // Refines the two stretches beside row q's largest (sign -1: smallest) sample of block b.
-  void refine_around(std::size_t q, long b, double sign) {
-    long n;
-    const double* y = block_samples(q, b, n);
-    long at = 0;
-    for (long i = 1; i < n; ++i)
-      if (sign * y[i] > sign * y[at]) at = i;
-    Row& row = rows_[q];
-    const Bounds bd = bounds(row, b);
-    if (at > 0) refine(row, b, at - 1, sign, bd);
-    if (at + 1 < n) refine(row, b, at, sign, bd);
-    // The stretch across the block's start or end: in the neighbouring block.
-    if (at == 0 && b > 0) {
-      load_block(b - 1);
-      refine(row, b - 1, block_n_ - 2, sign, bounds(row, b - 1));
-    }
-    if (at == n - 1 && b + 1 < nb_) {
-      load_block(b + 1);
-      refine(row, b + 1, 0, sign, bounds(row, b + 1));
-    }
-  }
-
-  // Refines every stretch of block b (loaded, samples y) whose bound max(y_a, y_b) + m2 beats the
-  // row's largest (sign -1: smallest) so far: the stretches beside a sample above it less m2.
-  void refine_block(Row& row, long b, const double* y, long n, double sign, double m2, const Bounds& bd) {
+  // Refines every stretch of the loaded block (samples y) whose bound max(y_a, y_b) + m2 beats
+  // the row's largest (sign -1: smallest) so far: the stretches beside a sample above it less m2.
+  void refine_block(Row& row, const double* y, long n, double sign, double m2, const Bounds& bd) {
     const double& best = sign > 0 ? row.hi : row.lo;
     double threshold = sign * best - m2;
     long done = -1;  // stretches up to this one are done
     for (long i = 0; i < n; ++i) {
       if (!(sign * y[i] > threshold)) continue;
       for (long j = std::max(i - 1, done + 1); j <= i && j + 1 < n; ++j)
-        if (std::max(sign * y[j], sign * y[j + 1]) + m2 > sign * best) refine(row, b, j, sign, bd);
+        if (std::max(sign * y[j], sign * y[j + 1]) + m2 > sign * best) refine(row, j, sign, bd);
       done = i;
       threshold = sign * best - m2;
     }
   }
 
-  // Refines stretch i of block b, loaded (sign -1: the smallest): the Taylor polynomial about its
-  // mid-point; first to degree 4 with the remainder R5 (a stretch whose quartic cannot beat the
-  // extreme so far is done), then to degree kFreeTaylor, maximised.
-  void refine(Row& row, long b, long i, double sign, const Bounds& bd) {
-    (void)b;
-    const std::size_t nm = static_cast<std::size_t>(nm_), K1 = kFreeTaylor + 1;
-    const std::size_t zs = static_cast<std::size_t>(zstride_), zo = static_cast<std::size_t>(zoff_ + i);
-    const double* c = coef(row);
+  // Refines stretch i of the loaded block (sign -1: the smallest): the Taylor polynomial about
+  // its mid-point; first to degree 4 with the remainder R5 (a stretch whose quartic cannot beat
+  // the extreme so far is done), then to degree kFreeTaylor, maximised.
+  void refine(Row& row, long i, double sign, const Bounds& bd) {
+    const std::size_t nm = static_cast<std::size_t>(nm_), K1 = kFreeTaylor + 1, B1 = kFreeBlock + 1;
+    const std::size_t zo = static_cast<std::size_t>(i);
     // d_m = sign C_m z_m e^{s_m h/2}: the mode's phasor at the mid-point; p_n = sum_m Re(d_m s_m^n / n!).
     auto phasor = [&](std::size_t m, double& dr, double& di) {
-      const double zr = zr_[m * zs + zo], zi = zi_[m * zs + zo];
-      const double hr = half_[2 * m], hi = half_[2 * m + 1], cm = sign * c[m];
+      const double zr = zr_[m * B1 + zo], zi = zi_[m * B1 + zo];
+      const double hr = half_[2 * m], hi = half_[2 * m + 1], cm = sign * coef(row, static_cast<long>(m));
       dr = cm * (zr * hr - zi * hi);
       di = cm * (zr * hi + zi * hr);
     };
@@ -788,12 +675,17 @@ class FreeScan {
   const FreeVibration& fv_;
   int nm_;
   double T_, h_ = 0;
-  long N_ = 0, nb_ = 0, block_n_ = 0, loaded_ = -1, zstride_ = 0, zoff_ = 0;
-  bool keep_z_ = false, keep_y_ = false;
-  std::vector<char> have_start_, have_block_;
-  std::vector<double> rot_, half_, tre_, tim_, wn_, decay_, zstart_, coef_, bmax_, bmin_;
-  RawBuffer zr_, zi_, y_, ys_;
-  std::vector<Row> rows_;
+  long N_ = 0, nb_ = 0, block_n_ = 0;
+  const double* C_ = nullptr;  // the coefficients of the rows being scanned (column-major)
+  long R_ = 0;
+  std::array<double, kFreeArena> arena_;  // not initialised: written before read
+  std::vector<double> heap_;              // instead of the arena when it is too small
+  double *rot_ = nullptr, *half_ = nullptr, *tre_ = nullptr, *tim_ = nullptr, *wn_ = nullptr;
+  double *decay_ = nullptr, *zstart_ = nullptr, *zr_ = nullptr, *zi_ = nullptr, *y_ = nullptr;
+  std::array<Row, kFreeArenaRows> row_arena_;
+  std::vector<Row> row_heap_;
+  Row* rows_ = nullptr;
+  long nrows_ = 0;
 };
 }  // namespace
 
