@@ -13,6 +13,10 @@ prints four comparisons with the report (median |ratio - 1| and the share within
 4. the report's hand procedure of Chapter 4 (Table 4.4 example) run with our kernels: every
    iteration is evaluated at an Appendix F value of Vc, starting at 0.66, and moves to the tabulated
    value nearest to the resulting Vc until that value repeats. Other grids are shown for contrast.
+5. the rules for a design where that procedure cycles (on the five tabulated Vc, as
+   `design_vc: appendix-f`): the stiffest step, the step of the repeated Vc, linear interpolation
+   between the two tabulated Vc that bracket the fixed point, and the exact fixed point between
+   them (the engine's rule), with the stress share within 5 % over all 54 designs.
 
 Usage:
 
@@ -20,6 +24,7 @@ Usage:
 
 --rows also prints the designs of part 4 row by row. It makes about 1,400 `guideway case` calls
 (about a minute).
+
 """
 import csv
 import json
@@ -293,6 +298,55 @@ def main():
                   {k: (v, None) for k, v in ended.items()}, ("ratio", "-"))
         if alt:
             table("4b. Candidate y_m at those designs (and sigma with their h)", alt)
+
+    cycle_rules(rows)
+
+
+def cycle_rules(rows):
+    """Part 5: the designs that cycle on the five tabulated Vc, under four rules."""
+    grid = [1 / 3, 0.5, 2 / 3, 5 / 6, 1.0]
+    rules = ("stiffest step", "step of the repeated Vc", "interpolation between the bracket",
+             "exact fixed point (engine)")
+    ratios = {r: [] for r in rules}
+    print("\n5. Designs that cycle on the five tabulated Vc: stress / report under each rule")
+    print("\n| design | " + " | ".join(rules) + " |")
+    print("|---" * (len(rules) + 1) + "|")
+    for row in rows:
+        st, seen, cycle = grid_design(row, grid)
+        s_rep = float(row["stress_psi"]) * PSI
+
+        def stress_of(EI, Ym):
+            ym = Ym * y_star(row, EI)
+            return sigma(row, twin_i_height(EI / E), ym) / s_rep
+
+        if not cycle:
+            for r in rules:
+                ratios[r].append(stress_of(st["EI"], st["out"]["Ym_passage"]))
+            continue
+        steps = [design_step(row, g) for g in seen]
+        repeated = min(grid, key=lambda x: abs(x - steps[-1]["vc_next"]))
+        cyc = steps[seen.index(repeated):]
+        stiff = max(cyc, key=lambda d: d["EI"])
+        rep = design_step(row, repeated)
+        a = max((d for d in cyc if d["vc"] < d["vc_next"]), key=lambda d: d["vc"])
+        b = min((d for d in cyc if d["vc"] > d["vc_next"] and d["vc"] > a["vc"]),
+                key=lambda d: d["vc"])
+        fa, fb = a["vc"] - a["vc_next"], b["vc"] - b["vc_next"]
+        t = fa / (fa - fb)
+        EI_i = a["EI"] + t * (b["EI"] - a["EI"])
+        Ym_i = a["out"]["Ym_passage"] + t * (b["out"]["Ym_passage"] - a["out"]["Ym_passage"])
+        d = run(["study=design", *vehicle(row), "speed=150 mph", "stress_from=deflection",
+                 "design_vc=appendix-f"])
+        got = {rules[0]: stress_of(stiff["EI"], stiff["out"]["Ym_passage"]),
+               rules[1]: stress_of(rep["EI"], rep["out"]["Ym_passage"]),
+               rules[2]: stress_of(EI_i, Ym_i),
+               rules[3]: d["stress"] / s_rep}
+        for r in rules:
+            ratios[r].append(got[r])
+        print(f"| {row['table']} {row['weight_lb']} lb k {row['k']} {row['fv_hz']} Hz "
+              f"{row['span_ft']} ft | " + " | ".join(f"{got[r]:.3f}" for r in rules) + " |")
+    print("| **all 54: within 5 %** | " + " | ".join(
+        f"{sum(abs(x - 1) <= 0.05 for x in ratios[r])} of {len(ratios[r])}" for r in rules) + " |")
 
 
 if __name__ == "__main__":

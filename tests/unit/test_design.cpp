@@ -200,8 +200,8 @@ TEST(Design, Table44ByTheReportsProcedure) {
 }
 
 // The rule of design_vc: appendix-f on every design of Tables 5.2-5.4: each step's Vc is
-// tabulated; a settled design's Vc is the tabulated value nearest its Vc_next; an unsettled one
-// (a cycle) is the stiffest iteration from the first visit of the repeated Vc on (design.h).
+// tabulated; a settled design's Vc is the tabulated value nearest its Vc_next; a cycle's design is
+// the exact fixed point between the two tabulated Vc of the cycle that bracket it (design.h).
 TEST(Design, AppendixFProcedureRule) {
   const auto t = testing::read_csv(testing::data_path("report_tables_5_2_to_5_4.csv"));
   const std::vector<double> grid(std::begin(kAppendixFVc), std::end(kAppendixFVc));
@@ -217,26 +217,49 @@ TEST(Design, AppendixFProcedureRule) {
     const DesignResult d = design_guideway(p);
     ASSERT_TRUE(d.ok) << "row " << r << ": " << d.error;
     ASSERT_FALSE(d.steps.empty());
-    EXPECT_EQ(d.steps.front().Vc, 2.0 / 3);
-    EXPECT_LE(d.steps.size(), grid.size());
-    for (std::size_t i = 1; i < d.steps.size(); ++i)
-      EXPECT_EQ(d.steps[i].Vc, nearest(d.steps[i - 1].Vc_next)) << "row " << r;
-    const double next = nearest(d.steps.back().Vc_next);
-    if (d.converged) {
-      EXPECT_EQ(next, d.steps.back().Vc) << "row " << r;
+    EXPECT_TRUE(d.converged) << "row " << r;
+    // The tabulated steps: 2/3 first, then the tabulated Vc nearest the last Vc_next until that
+    // one is a Vc used before.
+    std::vector<double> used = {2.0 / 3};
+    EXPECT_EQ(d.steps.front().Vc, used[0]);
+    std::size_t n = 1;
+    for (; n < d.steps.size(); ++n) {
+      const double next = nearest(d.steps[n - 1].Vc_next);
+      if (std::find(used.begin(), used.end(), next) != used.end()) break;
+      EXPECT_EQ(d.steps[n].Vc, next) << "row " << r << ", step " << n;
+      used.push_back(next);
+    }
+    ASSERT_LE(n, grid.size());
+    const double next = nearest(d.steps[n - 1].Vc_next);
+    if (!d.vc_cycle) {
+      EXPECT_EQ(n, d.steps.size()) << "row " << r;
+      EXPECT_EQ(next, d.steps[n - 1].Vc) << "row " << r;
       EXPECT_EQ(d.Vc, d.steps.back().Vc);
       EXPECT_EQ(d.EI, p.E * d.steps.back().section.I);
-    } else {
-      ++cycles;
-      auto first = std::find_if(d.steps.begin(), d.steps.end(),
-                                [next](const DesignStep& s) { return s.Vc == next; });
-      ASSERT_NE(first, d.steps.end() - 1) << "row " << r << ": not a cycle";
-      ASSERT_NE(first, d.steps.end()) << "row " << r << ": not a cycle";
-      auto stiffest = first;
-      for (auto it = first; it != d.steps.end(); ++it)
-        if (it->EI_required > stiffest->EI_required) stiffest = it;
-      EXPECT_EQ(d.EI, p.E * stiffest->section.I) << "row " << r;
-      EXPECT_EQ(d.Vc, stiffest->Vc) << "row " << r;
+      continue;
+    }
+    // A cycle: the repeated Vc is not the last one; Brent's method then runs between the highest
+    // tabulated Vc of the cycle that moves up and the lowest one above it that moves down.
+    ++cycles;
+    const auto first = std::find(used.begin(), used.end(), next);
+    ASSERT_NE(first, used.end()) << "row " << r << ": not a cycle";
+    ASSERT_NE(next, d.steps[n - 1].Vc) << "row " << r << ": settled, not a cycle";
+    double a = -1, b = 1e9;
+    for (std::size_t i = static_cast<std::size_t>(first - used.begin()); i < n; ++i)
+      if (d.steps[i].Vc < d.steps[i].Vc_next) a = std::max(a, d.steps[i].Vc);
+    for (std::size_t i = static_cast<std::size_t>(first - used.begin()); i < n; ++i)
+      if (d.steps[i].Vc > d.steps[i].Vc_next && d.steps[i].Vc > a) b = std::min(b, d.steps[i].Vc);
+    ASSERT_LT(a, b) << "row " << r;
+    EXPECT_GT(d.Vc, a) << "row " << r;
+    EXPECT_LT(d.Vc, b) << "row " << r;
+    // The exact fixed point: Vc = v / (l_s f1) to Brent's tolerance (1e-12 relative; 1e-9 here),
+    // and, where design_vc: exact finds the same root, the same design.
+    EXPECT_NEAR(d.Vc, p.speed / (p.span_length * d.f1), 1e-9 * d.Vc) << "row " << r;
+    DesignProblem pe = p;
+    pe.design_vc = DesignVc::Exact;
+    const DesignResult e = design_guideway(pe);
+    if (e.ok && std::abs(e.Vc - d.Vc) < 1e-9 * d.Vc) {
+      EXPECT_NEAR(d.EI, e.EI, 1e-8 * e.EI) << "row " << r;
     }
   }
   std::printf("appendix-f: %d of %zu designs cycle between tabulated Vc\n", cycles, t.rows.size());
@@ -277,7 +300,8 @@ TEST(Design, Tables52to54ReportProcedureOnAppendixFGrid) {
     const CaseResult c = run_case(spec);
     ASSERT_EQ(c.status, CaseStatus::Done) << "row " << r << ": " << c.error;
     auto out = [&c](const char* name) { return c.outputs.at(name).at(0); };
-    const bool settled = out("converged") == 1;
+    ASSERT_EQ(out("converged"), 1) << "row " << r;
+    const bool settled = out("vc_cycle") == 0;
     const std::vector<double> mine = {out("EI") / kLbIn2, out("height") / kFt,
                                       1 / out("deflection_ratio"), out("stress") / kPsi};
     const auto it = row.find("flags");
@@ -307,7 +331,7 @@ TEST(Design, Tables52to54ReportProcedureOnAppendixFGrid) {
     return static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return x <= 0.05; })) /
            static_cast<double>(v.size());
   };
-  std::printf("%d of 54 designs cycle between tabulated Vc (the stiffest of the cycle, converged 0)\n",
+  std::printf("%d of 54 designs cycle between tabulated Vc (the exact fixed point between them, vc_cycle 1)\n",
               cycles);
   for (std::size_t col = 0; col < cols.size(); ++col)
     std::printf("%-11s all: median |r-1| %.4f, within 5 %% %.0f %% (n = %zu); settled: "
@@ -319,6 +343,7 @@ TEST(Design, Tables52to54ReportProcedureOnAppendixFGrid) {
   EXPECT_GE(dev_settled[3].size(), 0.8 * static_cast<double>(dev[3].size()));
   const std::size_t stress = 3;
   EXPECT_LE(median(dev[stress]), 0.02);
+  EXPECT_GE(within5(dev[stress]), 0.90);
   EXPECT_LE(median(dev_settled[stress]), 0.02);
   EXPECT_GE(within5(dev_settled[stress]), 0.90);
   for (std::size_t col = 0; col < stress; ++col) EXPECT_LE(median(dev[col]), 0.015) << cols[col];

@@ -49,9 +49,11 @@ enum class StressFrom { Moment, MidspanMoment, Deflection };
 //   AppendixF  the report's Chapter 4 hand procedure on the Vc its Appendix F tabulates
 //              (kAppendixFVc): start at 0.66 (2/3), move to the tabulated Vc nearest Vc_next, stop
 //              when it repeats; the design is that iteration, with y_m and the stress at the
-//              tabulated Vc (seed Tables 4.4, 5.2-5.7). A cycle between tabulated values keeps the
-//              stiffest design of the cycle (converged = false); a design whose own Vc lies more
-//              than half a table step outside the tables fails.
+//              tabulated Vc (seed Tables 4.4, 5.2-5.7). The procedure can cycle between tabulated
+//              values (the report gives no rule then): the fixed point lies between two of them,
+//              where the tables hold no data, and is solved for exactly (Brent's method on that
+//              bracket; vc_cycle = true). A design whose own Vc lies more than half a table step
+//              outside the tables fails.
 enum class DesignVc { Exact, AppendixF };
 inline constexpr double kAppendixFVc[] = {1.0 / 3, 0.5, 2.0 / 3, 5.0 / 6, 1.0};
 
@@ -114,7 +116,8 @@ struct DesignStep {
 struct DesignResult {
   bool ok = false;
   std::string error;  // why the design failed (too deep, no fixed point, ...)
-  bool converged = false;  // AppendixF: the tabulated Vc repeated (false: a cycle)
+  bool converged = false;  // the root met its tolerance (AppendixF, settled: the tabulated Vc repeated)
+  bool vc_cycle = false;   // AppendixF: the procedure cycled; the design is the exact fixed point
   int iterations = 0;  // evaluations of g(Vc) (each one partially coupled solve per camber end)
   double Vc = 0;       // AppendixF: the tabulated Vc of the design (its own Vc is v / (l_s f1))
   double EI = 0, I = 0, area = 0, height = 0;  // N m^2, m^4, m^2, m

@@ -223,6 +223,8 @@ const std::vector<OutputInfo>& design_outputs() {
        Trailing::None, false},
       {"iterations", "1", "evaluations of the Vc fixed-point function", Trailing::None, false},
       {"converged", "1", "1 if the Vc root-finder met its tolerance", Trailing::None, false},
+      {"vc_cycle", "1", "design_vc appendix-f: 1 if the procedure cycled between tabulated Vc "
+       "(the design is then the exact fixed point between them)", Trailing::None, false},
       {"modes_used", "1", "beam modes of the unit in the design (modes, or the count modes_up_to settles on)",
        Trailing::None, false},
       // Extras.
@@ -270,6 +272,7 @@ CaseResult run_design_case(const ParamSet& completed, bool histories) {
                                   : design_guideway(p, histories);
     out.outputs["iterations"] = scalar(d.iterations);
     out.outputs["converged"] = scalar(d.converged ? 1.0 : 0.0);
+    out.outputs["vc_cycle"] = scalar(d.vc_cycle ? 1.0 : 0.0);
     out.outputs["modes_used"] = scalar(modes_used);
     if (!d.ok) {
       out.status = CaseStatus::Failed;

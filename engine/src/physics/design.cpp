@@ -347,11 +347,13 @@ void check_speed_outputs(const BeamModes& modes, const DesignProblem& p, DesignR
 // to the tabulated Vc nearest the computed one ("quite close to a crossing frequency of 0.5 for
 // which data exists in Appendix F. Thus, a second design iteration using Vc = 0.5 should be
 // performed") and keeps that iteration once the Vc repeats. When the nearest tabulated Vc is one
-// used before but not the last one, the procedure cycles and the report gives no rule: the design
-// is the stiffest (largest EI) iteration of the cycle, the conservative one, flagged unsettled.
+// used before but not the last one, the procedure cycles and the report gives no rule. A cycle
+// holds a tabulated Vc that moves up (Vc < Vc_next) below one that moves down: the fixed point
+// lies between them, where the tables have no data, and design_guideway solves for it exactly.
 struct GridOutcome {
-  DesignStep step;
+  DesignStep step;  // settled: the design
   bool settled = false;
+  double a = 0, fa = 0, b = 0, fb = 0;  // a cycle: a < b with g(a) < 0 < g(b), g = Vc - Vc_next
 };
 
 GridOutcome appendix_f_procedure(const BeamModes& modes, const DesignProblem& p,
@@ -371,11 +373,17 @@ GridOutcome appendix_f_procedure(const BeamModes& modes, const DesignProblem& p,
     if (next == vc) return {steps.back(), true};
     const auto seen = std::find(used.begin(), used.end(), next);
     if (seen != used.end()) {
+      // Every step of the cycle moves to another of its Vc: the highest one that moves up, a,
+      // moves to one above it that moves down; b is the lowest such.
+      GridOutcome out;
+      out.a = -1, out.b = std::numeric_limits<double>::infinity();
       const auto first = steps.end() - (used.end() - seen);
-      return {*std::max_element(first, steps.end(), [](const DesignStep& a, const DesignStep& b) {
-                return a.EI_required < b.EI_required;
-              }),
-              false};
+      for (auto s = first; s != steps.end(); ++s)
+        if (s->Vc < s->Vc_next && s->Vc > out.a) out.a = s->Vc, out.fa = s->Vc - s->Vc_next;
+      for (auto s = first; s != steps.end(); ++s)
+        if (s->Vc > s->Vc_next && s->Vc > out.a && s->Vc < out.b)
+          out.b = s->Vc, out.fb = s->Vc - s->Vc_next;
+      return out;
     }
     vc = next;
   }
@@ -397,46 +405,11 @@ void finish_design(const BeamModes& modes, const DesignProblem& p, const DesignS
   res.ok = true;
 }
 
-}  // namespace
-
-DesignResult design_guideway(const DesignProblem& p, bool histories) {
-  p.validate();
-  const BeamModes modes(p.k, p.modes > 0 ? p.modes : p.k);
-  DesignResult res;
-  if (p.design_vc == DesignVc::AppendixF) {
-    const GridOutcome grid = appendix_f_procedure(modes, p, res.steps);
-    res.iterations = static_cast<int>(res.steps.size());
-    res.converged = grid.settled;
-    const DesignStep& st = grid.step;
-    // Half a table step beyond the tables' ends the snapped Vc is further from the section's own
-    // than anywhere inside them: the tables hold no data for this design.
-    const double own = st.Vc_next, step = kAppendixFVc[1] - kAppendixFVc[0];
-    if (st.too_deep) {
-      res.error = too_deep_error(p, st);
-    } else if (own < kAppendixFVc[0] - step / 2 || own > kAppendixFVc[4] + step / 2) {
-      res.error = "design_vc appendix-f: the design's own Vc = " + num(own) +
-                  " lies outside the Appendix F tables (1/3 to 1); design_vc: exact designs it";
-    } else {
-      finish_design(modes, p, st, histories, res);
-    }
-    return res;
-  }
-  FixedPointResidual g{modes, p, res.steps};
-  const Bracket br = bracket_fixed_point(g);
-  res.iterations = static_cast<int>(res.steps.size());
-  if (!br.found) {
-    res.ok = false;
-    res.error = "no fixed point of the crossing frequency ratio Vc in [" + num(p.vc_min) + ", " +
-                num(p.vc_max) + "]: Vc - Vc_next keeps the sign of " + num(br.fa) + " (last Vc " +
-                num(br.a) + ", " + std::to_string(res.iterations) + " evaluations)";
-    return res;
-  }
-  // Stage 2: Brent's method (numerics.h) on the bracket, within the same evaluation budget.
-  const RootResult root = brent_root(g, br.a, br.fa, br.b, br.fb, p.vc_tolerance,
-                                     [&g] { return g.budget_left(); });
+// The design at Brent's root (re-evaluated so every output belongs to the same Vc).
+DesignResult& finish_at_root(const BeamModes& modes, const DesignProblem& p, const RootResult& root,
+                             bool histories, DesignResult& res) {
   res.iterations = static_cast<int>(res.steps.size());
   res.converged = root.converged;
-  // The design at the root (re-evaluated so every output belongs to the same Vc).
   const DesignStep st = design_step(modes, p, root.root);
   if (st.too_deep) {
     res.ok = false;
@@ -451,6 +424,53 @@ DesignResult design_guideway(const DesignProblem& p, bool histories) {
   }
   finish_design(modes, p, st, histories, res);
   return res;
+}
+
+}  // namespace
+
+DesignResult design_guideway(const DesignProblem& p, bool histories) {
+  p.validate();
+  const BeamModes modes(p.k, p.modes > 0 ? p.modes : p.k);
+  DesignResult res;
+  FixedPointResidual g{modes, p, res.steps};
+  if (p.design_vc == DesignVc::AppendixF) {
+    const GridOutcome grid = appendix_f_procedure(modes, p, res.steps);
+    if (!grid.settled) {
+      // The cycle brackets the fixed point between two tabulated Vc: Brent's method on it.
+      res.vc_cycle = true;
+      const RootResult root = brent_root(g, grid.a, grid.fa, grid.b, grid.fb, p.vc_tolerance,
+                                         [&g] { return g.budget_left(); });
+      return finish_at_root(modes, p, root, histories, res);
+    }
+    res.iterations = static_cast<int>(res.steps.size());
+    res.converged = true;
+    const DesignStep& st = grid.step;
+    // Half a table step beyond the tables' ends the snapped Vc is further from the section's own
+    // than anywhere inside them: the tables hold no data for this design.
+    const double own = st.Vc_next, step = kAppendixFVc[1] - kAppendixFVc[0];
+    if (st.too_deep) {
+      res.error = too_deep_error(p, st);
+    } else if (own < kAppendixFVc[0] - step / 2 || own > kAppendixFVc[4] + step / 2) {
+      res.error = "design_vc appendix-f: the design's own Vc = " + num(own) +
+                  " lies outside the Appendix F tables (1/3 to 1); design_vc: exact designs it";
+    } else {
+      finish_design(modes, p, st, histories, res);
+    }
+    return res;
+  }
+  const Bracket br = bracket_fixed_point(g);
+  res.iterations = static_cast<int>(res.steps.size());
+  if (!br.found) {
+    res.ok = false;
+    res.error = "no fixed point of the crossing frequency ratio Vc in [" + num(p.vc_min) + ", " +
+                num(p.vc_max) + "]: Vc - Vc_next keeps the sign of " + num(br.fa) + " (last Vc " +
+                num(br.a) + ", " + std::to_string(res.iterations) + " evaluations)";
+    return res;
+  }
+  // Stage 2: Brent's method (numerics.h) on the bracket, within the same evaluation budget.
+  const RootResult root = brent_root(g, br.a, br.fa, br.b, br.fb, p.vc_tolerance,
+                                     [&g] { return g.budget_left(); });
+  return finish_at_root(modes, p, root, histories, res);
 }
 
 }  // namespace guideway
