@@ -134,6 +134,9 @@ class IntegralSampler {
   std::vector<double> data_;
   std::vector<double> integral_;  // [e nm + m]
   std::vector<char> advance_;     // per point: steps within its span this time
+  std::vector<long> stable_until_;  // per point: the first index that may be in another span
+  int span_at(int e, long n) const;
+  long first_change(int e, long n, int span) const;
 };
 
 }  // namespace guideway

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <cstdio>
@@ -429,11 +430,34 @@ void advance_integrals(long n, double* __restrict b0, double* __restrict b1,
 }
 }  // namespace
 
+int IntegralSampler::span_at(int e, long n) const {
+  const double x = x0_[static_cast<std::size_t>(e)] + static_cast<double>(n) * dx_;
+  return x < 0 ? -1 : (x >= k_ ? k_ : static_cast<int>(x));
+}
+
+long IntegralSampler::first_change(int e, long n, int span) const {
+  // x = x0 + n dx increases with n (dx > 0; rounding is monotone), so the span does: the first
+  // n' > n of another span, from the estimate, checked with the span's own formula.
+  if (!(dx_ > 0)) return n + 1;
+  if (span >= k_) return std::numeric_limits<long>::max();
+  const double boundary = span < 0 ? 0.0 : span + 1.0;
+  const double est = std::floor((boundary - x0_[static_cast<std::size_t>(e)]) / dx_);
+  long m = est > static_cast<double>(n) && est < 1e15 ? static_cast<long>(est) : n + 1;
+  while (span_at(e, m) == span) ++m;
+  while (m - 1 > n && span_at(e, m - 1) != span) --m;
+  return m;
+}
+
 void IntegralSampler::next() {
   const long n = ++index_;
   advance_.resize(static_cast<std::size_t>(E_));
+  stable_until_.resize(static_cast<std::size_t>(E_), 0);
   for (int e = 0; e < E_; ++e) {
     const std::size_t q = static_cast<std::size_t>(e);
+    if (n < stable_until_[q]) {  // the same span as at n - 1 (n > 0 here: stable_until_ starts at 0)
+      advance_[q] = span_[q] >= 0 && span_[q] < k_;
+      continue;
+    }
     const double x = x0_[q] + static_cast<double>(n) * dx_;
     // As ShapeSampler::seek: floor(x) for 0 <= x < k, -1 before the unit, k after it.
     const int span = x < 0 ? -1 : (x >= k_ ? k_ : static_cast<int>(x));
@@ -443,6 +467,7 @@ void IntegralSampler::next() {
     const bool entered = span != span_[q];
     x_[q] = x;
     span_[q] = span;
+    stable_until_[q] = first_change(e, n, span);
     if (advance) continue;
     if (!inside) {
       if (entered)
