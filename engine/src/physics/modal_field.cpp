@@ -139,9 +139,11 @@ void StaticBeam::prepare_polynomials() {
 namespace {
 // R_j += w (Q_j(ah) - Q_j(al)), Q_j(a) = qs_j + a (c0_j + a (c1_j + a (c2_j + a c3_j))) on the
 // spans of the pad's ends (coefficient q of support j at [q J + j]).
-void add_pad_span_integrals(int J, const double* __restrict qsl, const double* __restrict cl, double al,
+template <int NJ>
+void add_pad_span_integrals(int Jd, const double* __restrict qsl, const double* __restrict cl, double al,
                             const double* __restrict qsh, const double* __restrict ch, double ah,
                             double w, double* __restrict R) {
+  const int J = NJ > 0 ? NJ : Jd;  // NJ > 0: the support count at compile time
   for (int j = 0; j < J; ++j) {
     const double ql = qsl[j] + al * (cl[j] + al * (cl[J + j] + al * (cl[2 * J + j] + al * cl[3 * J + j])));
     const double qh = qsh[j] + ah * (ch[j] + ah * (ch[J + j] + ah * (ch[2 * J + j] + ah * ch[3 * J + j])));
@@ -179,8 +181,15 @@ void StaticBeam::add_pad_reactions(double Xc, double Lp, double share, double* R
   // Coefficient q of support j at [q J + j] (the loop over the supports vectorizes).
   const double* cl = ipoly_by_support_.data() + static_cast<std::size_t>(sl) * 4 * J;
   const double* ch = ipoly_by_support_.data() + static_cast<std::size_t>(sh) * 4 * J;
-  add_pad_span_integrals(J, qstart_.data() + static_cast<std::size_t>(sl) * J, cl, al,
-                         qstart_.data() + static_cast<std::size_t>(sh) * J, ch, ah, w, R);
+  const double* qsl = qstart_.data() + static_cast<std::size_t>(sl) * J;
+  const double* qsh = qstart_.data() + static_cast<std::size_t>(sh) * J;
+  switch (J) {  // unrolled for the usual units (k = 1 .. 4)
+    case 2: add_pad_span_integrals<2>(J, qsl, cl, al, qsh, ch, ah, w, R); break;
+    case 3: add_pad_span_integrals<3>(J, qsl, cl, al, qsh, ch, ah, w, R); break;
+    case 4: add_pad_span_integrals<4>(J, qsl, cl, al, qsh, ch, ah, w, R); break;
+    case 5: add_pad_span_integrals<5>(J, qsl, cl, al, qsh, ch, ah, w, R); break;
+    default: add_pad_span_integrals<0>(J, qsl, cl, al, qsh, ch, ah, w, R); break;
+  }
 }
 
 // ---- ModalField ----
