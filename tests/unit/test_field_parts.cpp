@@ -97,6 +97,21 @@ TEST(FieldParts, OnlyTheAskedPartsAndTheSameNumbersBitForBit) {
   expect_identical(full, none, "no field");
 }
 
+// deck_accel_ok (trains: EN 1990 A2 verdict on deck_accel_max) asks for the deck acceleration: a
+// train case asking only for it is done with a 0/1 verdict (it failed with "map::at" before, the
+// field being off).
+TEST(FieldParts, DeckAccelOkAloneComputesTheDeckAcceleration) {
+  CaseSpec spec;
+  spec.params = two_spans();
+  spec.params["cars"] = 1.0;
+  spec.outputs = {"deck_accel_ok"};
+  const CaseResult r = run_case(spec);
+  ASSERT_EQ(r.status, CaseStatus::Done) << r.error;
+  ASSERT_EQ(r.outputs.count("deck_accel_ok"), 1u);
+  const double ok = r.outputs.at("deck_accel_ok")[0];
+  EXPECT_TRUE(ok == 0.0 || ok == 1.0) << ok;
+}
+
 // The same at the solver (constant_force.h): every FieldResult member a part computes is the full
 // field's, bit for bit, for k = 1 (no hogging support) and k = 3, with and without damping.
 TEST(FieldParts, SolverEnvelopesAndReactionsIndependentOfTheOtherParts) {
