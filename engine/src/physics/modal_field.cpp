@@ -572,7 +572,7 @@ class FreeScan {
   Bounds bounds(const Row& row) const {
     const double L = 0.5 * h_;
     Bounds bd;
-    bd.d3 = bound(row, 3);
+    bd.d3 = bound(row, 3) * (1.0 + 1e-9);  // bounds |P'''| too (its truncation: < 3e-11 D_3)
     bd.r5 = bound(row, 5) * L * L * L * L * L / 120.0;
     return bd;
   }
