@@ -182,6 +182,44 @@ TEST(FreeVibrationExtremes, LongFreeVibrationsScanBlockByBlock) {
   expect_continuous_extremes(fv, C, T, none_max, none_min, "long");
 }
 
+// Maxima that count in magnitude only (Ym_free over the spans, Ym_span against the passage):
+// free_vibration_magnitudes skips what cannot matter; the group's largest |y| and every
+// max(floor, |y_r|) must be those of the exact per-row extremes (to rounding: 1e-13 relative).
+TEST(FreeVibrationExtremes, MagnitudesAgainstAFloorAreThoseOfTheExtremes) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int c = 0; c < 8; ++c) {
+    const int k = 1 + c % 5, nm = 2 + c;
+    const BeamModes modes(k, nm);
+    const FreeVibration fv = random_exit(modes, c % 2 == 0 ? 0.0 : 0.02, rng);
+    Eigen::MatrixXd C(2 * k, nm);  // mid-span deflection and moment, as the solvers' rows
+    for (int i = 0; i < k; ++i)
+      for (int m = 0; m < nm; ++m) {
+        C(i, m) = modes.shape(m, i + 0.5);
+        C(k + i, m) = -modes.curvature(m, i + 0.5) / (std::numbers::pi * std::numbers::pi);
+      }
+    const double T = 20.0 * kTwoPi / modes.mode(0).frequency_ratio;
+    std::vector<double> emax(2 * k, -kInf), emin(2 * k, kInf);
+    free_vibration_extremes(fv, C, T, 0.0, emax, emin);
+    // Floors from below the free vibration to above it (a passage that governs some spans).
+    std::vector<double> floor(2 * k);
+    for (int r = 0; r < 2 * k; ++r) floor[r] = 2.0 * u(rng) * std::max(emax[r], -emin[r]);
+    std::vector<double> fmax, fmin;
+    free_vibration_magnitudes(fv, C, T, k, floor, fmax, fmin);
+    for (int g = 0; g < 2; ++g) {
+      double exact = 0, got = 0;
+      for (int r = g * k; r < (g + 1) * k; ++r) {
+        exact = std::max({exact, emax[r], -emin[r]});
+        got = std::max({got, fmax[r], -fmin[r]});
+        EXPECT_NEAR(std::max({floor[r], fmax[r], -fmin[r]}), std::max({floor[r], emax[r], -emin[r]}),
+                    1e-13 * std::max(floor[r], exact))
+            << "case " << c << " row " << r;
+      }
+      EXPECT_NEAR(got, exact, 1e-13 * exact) << "case " << c << " group " << g;
+    }
+  }
+}
+
 // One frequency (one mode): the closed form, Re(D e^{s tau}) at its first crest: |D| undamped
 // once a period has passed, and for a damped mode the first crest's e^{-xi w tau} |D| cos(...).
 TEST(FreeVibrationExtremes, OneModeIsItsFirstCrest) {

@@ -136,6 +136,15 @@ double free_vibration_duration(const FreeVibration& fv, const Eigen::MatrixXd& d
 void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, double duration,
                              double dtau, std::vector<double>& vmax, std::vector<double>& vmin);
 
+// The same for maxima that count only in magnitude against a floor (Ym_free, the largest |y| of
+// the free vibration over the spans; Ym_span[i] = max(passage_i, free_i)): the rows of C in
+// consecutive groups of `group`; per row, fmax / fmin (out) are its free extremes wherever their
+// magnitude beats min(floor[r], the group's largest |y|), and +-that value where they do not. The
+// group's largest |y| and max(floor[r], |y_r|) are exact; a row that cannot matter costs nothing.
+void free_vibration_magnitudes(const FreeVibration& fv, const Eigen::MatrixXd& C, double duration,
+                               long group, const std::vector<double>& floor, std::vector<double>& fmax,
+                               std::vector<double>& fmin);
+
 // Largest and smallest of a sampled series, each refined by a parabola through its neighbours.
 void signed_peaks(const double* v, long n, long stride, double& vmax, double& vmin);
 

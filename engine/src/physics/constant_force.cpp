@@ -187,10 +187,11 @@ void midspan_maxima(const BeamModes& modes, const PartialProblem& p, const Modal
   r.Ym_span_passage = r.Ym_span;
   r.Mtm_span_passage = r.Mtm_span;
   {
-    // The free vibration's own extremes (one sampling), then merged with the passage's.
-    const double inf = std::numeric_limits<double>::infinity();
-    std::vector<double> fmax(2 * k, -inf), fmin(2 * k, inf);
-    free_vibration_extremes(fv, C, duration, hist.grid.dtau, fmax, fmin);
+    // The free vibration's own extremes, then merged with the passage's: they count in magnitude
+    // only (Ym_free over the spans, Ym_span against the passage's), free_vibration_magnitudes.
+    std::vector<double> floor(2 * k), fmax, fmin;
+    for (int i = 0; i < k; ++i) floor[i] = r.Ym_span[i], floor[k + i] = r.Mtm_span[i];
+    free_vibration_magnitudes(fv, C, duration, k, floor, fmax, fmin);
     for (int i = 0; i < 2 * k && duration > 0; ++i) {
       if (i < k) r.Ym_free = std::max({r.Ym_free, fmax[i], -fmin[i]});
       else r.Mtm_free = std::max({r.Mtm_free, fmax[i], -fmin[i]});

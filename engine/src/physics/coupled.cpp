@@ -936,8 +936,10 @@ class CoupledRun {
     free_duration_ = free_vibration_duration(*free_, D, r.Ym_passage, headway_tau);
     r.free_duration = free_duration_;
     const double inf = std::numeric_limits<double>::infinity();
-    std::vector<double> vmax(2 * k_, -inf), vmin(2 * k_, inf);
-    if (free_duration_ > 0) free_vibration_extremes(*free_, C, free_duration_, grid_.h, vmax, vmin);
+    // In magnitude only (Ym_free over the spans, Ym_span against the passage's).
+    std::vector<double> floor(2 * k_), vmax(2 * k_, -inf), vmin(2 * k_, inf);
+    for (int i = 0; i < k_; ++i) floor[i] = r.Ym_span[i], floor[k_ + i] = r.Mtm_span[i];
+    if (free_duration_ > 0) free_vibration_magnitudes(*free_, C, free_duration_, k_, floor, vmax, vmin);
     for (int i = 0; i < k_ && free_duration_ > 0; ++i) {
       r.Ym_free = std::max({r.Ym_free, vmax[i], -vmin[i]});
       r.Mtm_free = std::max({r.Mtm_free, vmax[k_ + i], -vmin[k_ + i]});

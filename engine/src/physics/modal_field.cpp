@@ -698,6 +698,54 @@ void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, 
   scan.extremes(C, vmax.data(), vmin.data());
 }
 
+void free_vibration_magnitudes(const FreeVibration& fv, const Eigen::MatrixXd& C, double duration,
+                               long group, const std::vector<double>& floor, std::vector<double>& fmax,
+                               std::vector<double>& fmin) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const long R = C.rows();
+  fmax.assign(static_cast<std::size_t>(R), -inf);
+  fmin.assign(static_cast<std::size_t>(R), inf);
+  if (!(duration > 0) || fv.size() == 0 || R == 0 || group < 1) return;
+  FreeScan scan(fv, duration);
+  // First the row of the largest amplitude bound of every group, exactly (one scan): its largest
+  // |y| starts the group's.
+  const long groups = (R + group - 1) / group;
+  std::vector<long> first(static_cast<std::size_t>(groups));
+  Eigen::MatrixXd top(groups, C.cols());
+  std::vector<double> tmax(static_cast<std::size_t>(groups), -inf), tmin(static_cast<std::size_t>(groups), inf);
+  for (long g = 0; g < groups; ++g) {
+    double b_first = -1;
+    for (long r = g * group; r < std::min(R, (g + 1) * group); ++r) {
+      double b = 0;
+      for (int m = 0; m < fv.size(); ++m) b += std::abs(C(r, m)) * fv.amplitude(m);
+      if (b > b_first) b_first = b, first[static_cast<std::size_t>(g)] = r;
+    }
+    top.row(g) = C.row(first[static_cast<std::size_t>(g)]);
+  }
+  scan.extremes(top, tmax.data(), tmin.data());
+  // Then the others (one scan): they count where they beat min(floor, the group's) in magnitude.
+  Eigen::MatrixXd rest(R - groups, C.cols());
+  std::vector<double> rmax, rmin;
+  for (long r = 0, i = 0; r < R; ++r) {
+    const std::size_t g = static_cast<std::size_t>(r / group);
+    if (r == first[g]) continue;
+    rest.row(i++) = C.row(r);
+    const double t = std::min(floor[static_cast<std::size_t>(r)], std::max(tmax[g], -tmin[g]));
+    rmax.push_back(t);
+    rmin.push_back(-t);
+  }
+  scan.extremes(rest, rmax.data(), rmin.data());
+  for (long r = 0, i = 0; r < R; ++r) {
+    const std::size_t g = static_cast<std::size_t>(r / group), q = static_cast<std::size_t>(r);
+    if (r == first[g]) {
+      fmax[q] = tmax[g], fmin[q] = tmin[g];
+    } else {
+      fmax[q] = rmax[static_cast<std::size_t>(i)], fmin[q] = rmin[static_cast<std::size_t>(i)];
+      ++i;
+    }
+  }
+}
+
 FreeVibration free_accelerations(const FreeVibration& fv) {
   // a(tau) = Re(c e^{s tau}) => a'' = Re(c s^2 e^{s tau}), a''' = Re(c s^3 e^{s tau}): a free
   // vibration of the same modes from (a''(0), a'''(0)).

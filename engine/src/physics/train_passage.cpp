@@ -194,8 +194,10 @@ void midspan_maxima(const ModalHistory& hist, const Midspan& mh, const FreeVibra
   r.Ym_span_passage = r.Ym_span;
   r.Mtm_span_passage = r.Mtm_span;
   {
-    std::vector<double> fmax(2 * k, -kInf), fmin(2 * k, kInf);
-    free_vibration_extremes(fv, mh.C, r.free_duration, hist.grid.dtau, fmax, fmin);
+    // In magnitude only (Ym_free over the spans, Ym_span against the passage's).
+    std::vector<double> floor(2 * k), fmax, fmin;
+    for (int i = 0; i < k; ++i) floor[i] = r.Ym_span[i], floor[k + i] = r.Mtm_span[i];
+    free_vibration_magnitudes(fv, mh.C, r.free_duration, k, floor, fmax, fmin);
     for (int i = 0; i < 2 * k && r.free_duration > 0; ++i) {
       if (i < k) r.Ym_free = std::max({r.Ym_free, fmax[i], -fmin[i]});
       else r.Mtm_free = std::max({r.Mtm_free, fmax[i], -fmin[i]});
