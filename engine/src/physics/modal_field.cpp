@@ -508,11 +508,11 @@ class FreeScan {
  private:
   static constexpr std::size_t kPowers = 6;  // w_m^0 .. w_m^5
 
-  struct Row {
-    long r = 0;
-    bool up = false, down = false;  // the largest / smallest can still be beaten
-    bool stopped = false;           // the bound can no longer beat hi, lo
-    double hi = 0, lo = 0;          // extremes so far (the incoming ones included)
+  struct Row {  // trivial (no initialisers): the row arena is not filled at construction
+    long r;
+    bool up, down;   // the largest / smallest can still be beaten
+    bool stopped;    // the bound can no longer beat hi, lo
+    double hi, lo;   // extremes so far (the incoming ones included)
   };
   struct Bounds {
     double d3 = 0, r5 = 0;  // |y'''| and the fifth-order Taylor remainder over half a stretch
@@ -544,6 +544,9 @@ class FreeScan {
       row.r = r;
       row.up = b0 > vmax[r];
       row.down = -b0 < vmin[r];
+      row.stopped = false;
+      row.hi = vmax[r];
+      row.lo = vmin[r];
       if (!row.up && !row.down) continue;
       if (first < 0 || one_frequency) {
         const int f = first < 0 ? 0 : first;
@@ -555,8 +558,6 @@ class FreeScan {
         if (row.down) vmin[r] = std::min(vmin[r], -crest_max(-D, s, T_));
         continue;
       }
-      row.hi = vmax[r];
-      row.lo = vmin[r];
       rows_[nrows_++] = row;
     }
   }
