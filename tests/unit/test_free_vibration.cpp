@@ -168,9 +168,9 @@ TEST(FreeVibrationExtremes, RandomCasesMatchDenseSampling) {
   }
 }
 
-// A free vibration of more coarse samples than the scan keeps (2^16: a headway-free undamped
-// unit of high modes) is scanned block by block, its phasors recomputed when a block is needed
-// again: the same continuous extremes.
+// A long free vibration (67,200 coarse samples in 2,100 blocks, as an undamped unit of high modes
+// gives): its phasors run by rotation from block to block and restart from the closed form every
+// 16 blocks, so their rounding stays bounded: the same continuous extremes.
 TEST(FreeVibrationExtremes, LongFreeVibrationsScanBlockByBlock) {
   std::mt19937 rng(11);
   const BeamModes modes(1, 2);  // w = 1, 4

@@ -129,10 +129,13 @@ double free_vibration_duration(const FreeVibration& fv, const Eigen::MatrixXd& d
                                double passage_max, std::optional<double> headway_tau,
                                double fraction = 0.01);
 
-// Signed extremes of series y_s(tau) = sum_m C(s, m) a_m(tau) over (0, duration], sampled every
-// dtau (at most; refined to 32 samples per period of the fastest mode) with parabolic refinement;
-// vmax / vmin (one per row of C) come in with the passage values and go out with the residual's
-// counted. Rows stop being sampled once their bound cannot beat their extremes.
+// Signed extremes of series y_s(tau) = sum_m C(s, m) a_m(tau) over [0, duration]: the continuous
+// extremes of the closed form (to ~1e-13 of the amplitude; dtau is not used): coarse samples, 8 a
+// period of the fastest mode, a stretch refined only where its bound max(y_a, y_b) + D2 h^2 / 8
+// can beat the row's extreme, by the Taylor polynomial about its mid-point (quartic with its
+// remainder first, then degree 12, Newton on y' = 0); one frequency in closed form (modal_field.cpp,
+// docs/solvers.md). vmax / vmin (one per row of C) come in with the passage values and go out with
+// the residual's counted. Rows stop being sampled once their bound cannot beat their extremes.
 void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, double duration,
                              double dtau, std::vector<double>& vmax, std::vector<double>& vmin);
 
