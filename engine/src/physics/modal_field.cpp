@@ -537,11 +537,11 @@ class FreeScan {
  private:
   static constexpr std::size_t kPowers = 6;  // w_m^0 .. w_m^5
 
-  struct Row {
-    long r = 0;
-    bool up = false, down = false;  // the largest / smallest can still be beaten
-    bool stopped = false;           // the bound can no longer beat hi, lo
-    double hi = 0, lo = 0;          // extremes so far (the incoming ones included)
+  struct Row {  // trivial (no initialisers): the row arena is not filled at construction
+    long r;
+    bool up, down;   // the largest / smallest can still be beaten
+    bool stopped;    // the bound can no longer beat hi, lo
+    double hi, lo;   // extremes so far (the incoming ones included)
   };
   struct Bounds {
     double d3 = 0, r5 = 0;  // |y'''| and the fifth-order Taylor remainder over half a stretch
@@ -573,6 +573,9 @@ class FreeScan {
       row.r = r;
       row.up = b0 > vmax[r];
       row.down = -b0 < vmin[r];
+      row.stopped = false;
+      row.hi = vmax[r];
+      row.lo = vmin[r];
       if (!row.up && !row.down) continue;
       if (first < 0 || one_frequency) {
         const int f = first < 0 ? 0 : first;
@@ -584,8 +587,6 @@ class FreeScan {
         if (row.down) vmin[r] = std::min(vmin[r], -crest_max(-D, s, T_));
         continue;
       }
-      row.hi = vmax[r];
-      row.lo = vmin[r];
       rows_[nrows_++] = row;
     }
   }
@@ -601,7 +602,7 @@ class FreeScan {
   Bounds bounds(const Row& row) const {
     const double L = 0.5 * h_;
     Bounds bd;
-    bd.d3 = bound(row, 3);
+    bd.d3 = bound(row, 3) * (1.0 + 1e-9);  // bounds |P'''| too (its truncation: < 3e-11 D_3)
     bd.r5 = bound(row, 5) * L * L * L * L * L / 120.0;
     return bd;
   }
@@ -725,6 +726,54 @@ void free_vibration_extremes(const FreeVibration& fv, const Eigen::MatrixXd& C, 
   if (!(duration > 0) || fv.size() == 0 || C.rows() == 0) return;
   FreeScan scan(fv, duration);
   scan.extremes(C, vmax.data(), vmin.data());
+}
+
+void free_vibration_magnitudes(const FreeVibration& fv, const Eigen::MatrixXd& C, double duration,
+                               long group, const std::vector<double>& floor, std::vector<double>& fmax,
+                               std::vector<double>& fmin) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const long R = C.rows();
+  fmax.assign(static_cast<std::size_t>(R), -inf);
+  fmin.assign(static_cast<std::size_t>(R), inf);
+  if (!(duration > 0) || fv.size() == 0 || R == 0 || group < 1) return;
+  FreeScan scan(fv, duration);
+  // First the row of the largest amplitude bound of every group, exactly (one scan): its largest
+  // |y| starts the group's.
+  const long groups = (R + group - 1) / group;
+  std::vector<long> first(static_cast<std::size_t>(groups));
+  Eigen::MatrixXd top(groups, C.cols());
+  std::vector<double> tmax(static_cast<std::size_t>(groups), -inf), tmin(static_cast<std::size_t>(groups), inf);
+  for (long g = 0; g < groups; ++g) {
+    double b_first = -1;
+    for (long r = g * group; r < std::min(R, (g + 1) * group); ++r) {
+      double b = 0;
+      for (int m = 0; m < fv.size(); ++m) b += std::abs(C(r, m)) * fv.amplitude(m);
+      if (b > b_first) b_first = b, first[static_cast<std::size_t>(g)] = r;
+    }
+    top.row(g) = C.row(first[static_cast<std::size_t>(g)]);
+  }
+  scan.extremes(top, tmax.data(), tmin.data());
+  // Then the others (one scan): they count where they beat min(floor, the group's) in magnitude.
+  Eigen::MatrixXd rest(R - groups, C.cols());
+  std::vector<double> rmax, rmin;
+  for (long r = 0, i = 0; r < R; ++r) {
+    const std::size_t g = static_cast<std::size_t>(r / group);
+    if (r == first[g]) continue;
+    rest.row(i++) = C.row(r);
+    const double t = std::min(floor[static_cast<std::size_t>(r)], std::max(tmax[g], -tmin[g]));
+    rmax.push_back(t);
+    rmin.push_back(-t);
+  }
+  scan.extremes(rest, rmax.data(), rmin.data());
+  for (long r = 0, i = 0; r < R; ++r) {
+    const std::size_t g = static_cast<std::size_t>(r / group), q = static_cast<std::size_t>(r);
+    if (r == first[g]) {
+      fmax[q] = tmax[g], fmin[q] = tmin[g];
+    } else {
+      fmax[q] = rmax[static_cast<std::size_t>(i)], fmin[q] = rmin[static_cast<std::size_t>(i)];
+      ++i;
+    }
+  }
 }
 
 FreeVibration free_accelerations(const FreeVibration& fv) {
