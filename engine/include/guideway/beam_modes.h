@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
 
 namespace guideway {
@@ -64,6 +65,12 @@ class BeamModes {
 // f* (f1 = f* on rigid pinned supports; cutoff = 30 Hz / f* for the codes' 30 Hz). Throws
 // std::invalid_argument if that takes more than max_modes modes (or cutoff is not positive).
 int modes_for_cutoff(int k, double cutoff_ratio, int max_modes);
+
+// BeamModes(spans, mode_count), memoised per thread: the geometry of a unit is a pure function of
+// its two integers, and a sweep asks for the same few again and again (docs/solvers.md, "Cost").
+// The object is the one the constructor builds, bit for bit; it lives while the thread does (at
+// most 8 a thread: the least recently used goes). Throws as the constructor does.
+std::shared_ptr<const BeamModes> shared_beam_modes(int spans, int mode_count);
 // The frequency ratio max(cutoff, 1.5 f1, f3) / f* that modes_for_cutoff applies.
 double mode_cutoff_ratio(int k, double cutoff_ratio);
 

@@ -102,6 +102,11 @@ class ModalField {
   std::vector<double> omega_;
 };
 
+// ModalField(modes, unit_stations(modes.spans(), per_span)), memoised per thread by (spans, mode
+// count, per_span) as shared_beam_modes is: a pure function of them (BeamModes has no other
+// state), bit for bit the constructor's object. At most 8 a thread (least recently used goes).
+std::shared_ptr<const ModalField> shared_modal_field(const BeamModes& modes, int per_span);
+
 // The free vibration of the modes from an exit state (a0_m, a0_m'), in tau = omega* t.
 class FreeVibration {
  public:

@@ -18,14 +18,46 @@ inline constexpr double kPi = std::numbers::pi;
 // Largest |v| of a sampled series v[i * stride], i = 0..n-1, refined by a parabola through the three
 // samples around it (the true peak of a smooth series lies between samples). A peak on the first
 // or last sample is not refined (the series is not known to continue): see peak_magnitude_periodic.
+// The first index of the largest key(v[i]) over i = 0..n-1 (stride 1), where `above(a, b)` says a
+// beats b and NaN never beats anything (the loop `if (above(k_i, best)) best = i` from a start
+// value `init` that every element must beat; -1 if none does): the value in four independent
+// lanes, then its first occurrence, so no comparison waits for the last one (a chain of dependent
+// max and index updates costs about 5 cycles an element). Exact: the same index and value.
+template <class Key, class Above>
+long first_best_index(const double* v, long n, double init, Key key, Above above) {
+  double m[4] = {init, init, init, init};
+  long i = 0;
+  for (; i + 4 <= n; i += 4)
+    for (int l = 0; l < 4; ++l) {
+      const double a = key(v[i + l]);
+      m[l] = above(a, m[l]) ? a : m[l];
+    }
+  for (; i < n; ++i) {
+    const double a = key(v[i]);
+    m[0] = above(a, m[0]) ? a : m[0];
+  }
+  double best = init;
+  for (int l = 0; l < 4; ++l) best = above(m[l], best) ? m[l] : best;
+  if (!above(best, init)) return -1;
+  for (long j = 0; j < n; ++j)
+    if (key(v[j]) == best) return j;  // an element equal to the best, not beaten by an earlier one
+  return -1;
+}
+
 inline double peak_magnitude(const double* v, long n, long stride = 1) {
   long best = 0;
   double vmax = -1;
-  for (long i = 0; i < n; ++i) {
-    const double a = std::abs(v[i * stride]);
-    if (a > vmax) {
-      vmax = a;
-      best = i;
+  if (stride == 1) {
+    const long b = first_best_index(v, n, -1.0, [](double x) { return std::abs(x); },
+                                    [](double a, double c) { return a > c; });
+    if (b >= 0) best = b, vmax = std::abs(v[b]);
+  } else {
+    for (long i = 0; i < n; ++i) {
+      const double a = std::abs(v[i * stride]);
+      if (a > vmax) {
+        vmax = a;
+        best = i;
+      }
     }
   }
   if (best > 0 && best < n - 1) {

@@ -540,4 +540,21 @@ int modes_for_cutoff(int k, double cutoff_ratio, int max_modes) {
   return count;
 }
 
+std::shared_ptr<const BeamModes> shared_beam_modes(int spans, int mode_count) {
+  struct Entry {
+    int spans, count;
+    std::shared_ptr<const BeamModes> modes;
+  };
+  thread_local std::vector<Entry> cache;  // most recently used last
+  for (auto it = cache.begin(); it != cache.end(); ++it)
+    if (it->spans == spans && it->count == mode_count) {
+      std::rotate(it, it + 1, cache.end());
+      return cache.back().modes;
+    }
+  auto modes = std::make_shared<const BeamModes>(spans, mode_count);
+  if (cache.size() == 8) cache.erase(cache.begin());
+  cache.push_back({spans, mode_count, modes});
+  return modes;
+}
+
 }  // namespace guideway

@@ -238,7 +238,8 @@ double free_duration(const BeamModes& modes, const PartialProblem& p, const Moda
 
 FieldResult field_stage(const BeamModes& modes, const PartialProblem& p, const ModalHistory& hist,
                         const FreeVibration& fv, double duration, std::vector<double>* reactions) {
-  const ModalField field(modes, unit_stations(p.k, p.stations));
+  const std::shared_ptr<const ModalField> shared = shared_modal_field(modes, p.stations);
+  const ModalField& field = *shared;
   const StaticBeam beam(p.k);
   const PassageGrid& g = hist.grid;
   const int J = p.k + 1;
@@ -486,7 +487,7 @@ void PartialProblem::validate() const {
 
 PartialResult solve_partial(const PartialProblem& problem) {
   problem.validate();
-  return solve_partial(BeamModes(problem.k, problem.modes > 0 ? problem.modes : problem.k), problem);
+  return solve_partial(*shared_beam_modes(problem.k, problem.modes > 0 ? problem.modes : problem.k), problem);
 }
 
 PartialResult solve_partial(const BeamModes& modes, const PartialProblem& p) {

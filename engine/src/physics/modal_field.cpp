@@ -223,6 +223,23 @@ ModalField::ModalField(const BeamModes& modes, std::vector<double> stations)
   }
 }
 
+std::shared_ptr<const ModalField> shared_modal_field(const BeamModes& modes, int per_span) {
+  struct Entry {
+    int spans, count, per_span;
+    std::shared_ptr<const ModalField> field;
+  };
+  thread_local std::vector<Entry> cache;  // most recently used last
+  for (auto it = cache.begin(); it != cache.end(); ++it)
+    if (it->spans == modes.spans() && it->count == modes.size() && it->per_span == per_span) {
+      std::rotate(it, it + 1, cache.end());
+      return cache.back().field;
+    }
+  auto field = std::make_shared<const ModalField>(modes, unit_stations(modes.spans(), per_span));
+  if (cache.size() == 8) cache.erase(cache.begin());
+  cache.push_back({modes.spans(), modes.size(), per_span, field});
+  return field;
+}
+
 // ---- FreeVibration ----
 
 FreeVibration::FreeVibration(const std::vector<double>& omega, double xi,
@@ -277,9 +294,19 @@ double free_vibration_duration(const FreeVibration& fv, const Eigen::MatrixXd& d
 
 void signed_peaks(const double* v, long n, long stride, double& vmax, double& vmin) {
   long imax = 0, imin = 0;
-  for (long i = 1; i < n; ++i) {
-    if (v[i * stride] > v[imax * stride]) imax = i;
-    if (v[i * stride] < v[imin * stride]) imin = i;
+  if (stride == 1 && n > 1) {
+    // The first sample beating all before it (first_best_index, numerics.h): the first of the
+    // largest after sample 0, if it beats sample 0.
+    auto id = [](double x) { return x; };
+    const long a = first_best_index(v + 1, n - 1, v[0], id, [](double x, double y) { return x > y; });
+    const long b = first_best_index(v + 1, n - 1, v[0], id, [](double x, double y) { return x < y; });
+    imax = a >= 0 ? a + 1 : 0;
+    imin = b >= 0 ? b + 1 : 0;
+  } else {
+    for (long i = 1; i < n; ++i) {
+      if (v[i * stride] > v[imax * stride]) imax = i;
+      if (v[i * stride] < v[imin * stride]) imin = i;
+    }
   }
   auto refine = [&](long i) {
     const double y1 = v[i * stride];
@@ -293,17 +320,9 @@ void signed_peaks(const double* v, long n, long stride, double& vmax, double& vm
   vmin = std::min(vmin, refine(imin));
 }
 
-
-
 namespace {
 void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vmax, double* vmin,
                    bool refined, ScanScratch& scratch);
-// The same with a vector as the caller's buffer (unused: the scan's scratch is its own, not zeroed).
-void scan_extremes(const Eigen::MatrixXd& C, const double* X, long n, double* vmax, double* vmin,
-                   bool refined, std::vector<double>& /*work*/) {
-  ScanScratch scratch;
-  scan_extremes(C, X, n, vmax, vmin, refined, scratch);
-}
 }  // namespace
 
 namespace {
