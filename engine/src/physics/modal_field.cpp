@@ -365,6 +365,23 @@ inline double poly_value(const double* p, double t) {
   return v;
 }
 
+// The crest of P between lo < hi, where P' > 0 at lo and P' < 0 at hi (concave between): Newton
+// on P' = 0 from t, kept inside the shrinking bracket by bisection, until a step is below tol.
+double concave_crest(const double* p, double lo, double hi, double t, double tol) {
+  for (int it = 0; it < 40; ++it) {
+    double v, d, dd;
+    poly_eval(p, t, v, d, dd);
+    if (d > 0) lo = t;
+    else hi = t;
+    double next = t - d / dd;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const double step = std::abs(next - t);
+    t = next;
+    if (step <= tol) break;
+  }
+  return t;
+}
+
 // max(best, max of P on [-L, L]), with |P'''| <= D3 there.
 double poly_max(const double* p, double L, double D3, double best) {
   struct Interval {
@@ -388,18 +405,7 @@ double poly_max(const double* p, double L, double D3, double best) {
       poly_eval(p, iv.a, v, da, dd);
       poly_eval(p, iv.b, v, db, dd);
       if (!(da > 0 && db < 0)) continue;  // at an end: counted
-      double lo = iv.a, hi = iv.b, t = iv.a + da * (iv.b - iv.a) / (da - db);
-      for (int it = 0; it < 40; ++it) {
-        double d;
-        poly_eval(p, t, v, d, dd);
-        if (d > 0) lo = t;
-        else hi = t;
-        double next = t - d / dd;
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        const double step = std::abs(next - t);
-        t = next;
-        if (step <= 1e-13 * L) break;
-      }
+      const double t = concave_crest(p, iv.a, iv.b, iv.a + da * (iv.b - iv.a) / (da - db), 1e-13 * L);
       best = std::max(best, poly_value(p, t));
       continue;
     }
@@ -419,18 +425,8 @@ double stretch_max(const double* p, double L, double D3, double best) {
   poly_eval(p, -L, v, da, dd);
   poly_eval(p, L, v, db, dd);
   if (!(da > 0 && db < 0)) return best;  // the maximum is at an end: a coarse sample, counted
-  double lo = -L, hi = L, t = -L + 2.0 * L * da / (da - db);
-  for (int it = 0; it < 40; ++it) {
-    double d;
-    poly_eval(p, t, v, d, dd);
-    if (d > 0) lo = t;
-    else hi = t;
-    double next = t - d / dd;
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - t);
-    t = next;
-    if (step <= 1e-9 * L) break;  // the value is then off by P'' (1e-9 L)^2 / 2: nothing
-  }
+  // A step of 1e-9 L leaves the value off by P'' (1e-9 L)^2 / 2: nothing.
+  const double t = concave_crest(p, -L, L, -L + 2.0 * L * da / (da - db), 1e-9 * L);
   return std::max(best, poly_value(p, t));
 }
 
