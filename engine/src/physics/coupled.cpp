@@ -67,8 +67,7 @@ double train_length(const std::vector<CoupledCar>& train) {
 class CoupledSystem final : public SecondOrderSystem {
  public:
   CoupledSystem(const BeamModes& modes, const CoupledProblem& p, double s_start, double ds)
-      : modes_(modes),
-        nm_(modes.size()),
+      : nm_(modes.size()),
         k_(p.k),
         xi_m_(p.xi_m),
         Lp_(p.Lp),
@@ -454,7 +453,6 @@ class CoupledSystem final : public SecondOrderSystem {
     }
   }
 
-  const BeamModes& modes_;
   int nm_, k_;
   double xi_m_, Lp_, camber_;
   std::function<double(double)> profile_;  // random irregularity, y* (issue 15)

@@ -47,7 +47,6 @@ class FeedbackLoop {
       : p_(p),
         k_(p.k),
         nm_(modes.size()),
-        N_(p.steps_per_span),
         P_(static_cast<long>(p.k) * p.steps_per_span),
         H_(p.harmonic_count()),
         h_(1.0 / p.steps_per_span),
@@ -261,7 +260,7 @@ class FeedbackLoop {
   }
 
   const PartialProblem& p_;
-  const int k_, nm_, N_;
+  const int k_, nm_;
   const long P_;
   const int H_;
   const double h_;
