@@ -5,8 +5,18 @@
 
 #include "guideway/constant_force.h"
 #include "guideway/coupled.h"
+#include "guideway/params.h"
 
 namespace guideway::testing {
+
+// A dimensional two-span guideway (SI): 30 m spans, EI 1e10 N m^2, 1e4 kg/m (f* = 1.745 Hz),
+// 60 m/s (Vc = 1.15), 5e5 N on two 5 m pads 15 m apart, fv 1 Hz, 1 % damping, 6 modes: its deck
+// acceleration is finite (test_case_outputs.cpp, test_field_parts.cpp).
+inline ParamSet two_span_guideway() {
+  return {{"k", 2.0},          {"span_length", 30.0}, {"EI", 1e10}, {"mass_per_length", 1e4},
+          {"speed", 60.0},     {"weight", 5e5},       {"fv", 1.0},  {"xi_m", 0.01},
+          {"pad_length", 5.0}, {"attachment_length", 15.0}, {"modes", 6.0}};
+}
 
 // The Table 2.2 system (seed Table 2.2 caption): M = 0.15, Omega = 2.2, La = 0.5, Lp = 0.3,
 // K = 10, Mu = 0, Iv = 1, xi_v = 0.25, xi_m = 0.

@@ -12,16 +12,12 @@
 #include "guideway/study.h"
 #include "guideway/units.h"
 
+#include "reference_problems.h"
+
 namespace guideway {
 namespace {
 
-// A dimensional two-span guideway (SI): 30 m spans, EI 1e10 N m^2, 1e4 kg/m (f* = 1.745 Hz),
-// 60 m/s (Vc = 1.15), 5e5 N on two 5 m pads 15 m apart, fv 1 Hz, 1 % damping.
-ParamSet two_spans() {
-  return {{"k", 2.0},           {"span_length", 30.0}, {"EI", 1e10},     {"mass_per_length", 1e4},
-          {"speed", 60.0},      {"weight", 5e5},       {"fv", 1.0},      {"xi_m", 0.01},
-          {"pad_length", 5.0},  {"attachment_length", 15.0}, {"modes", 6.0}};
-}
+ParamSet two_spans() { return testing::two_span_guideway(); }
 
 const std::vector<double>& out(const CaseResult& r, const char* name) {
   const auto it = r.outputs.find(name);

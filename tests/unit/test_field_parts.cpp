@@ -14,15 +14,12 @@
 #include "guideway/constant_force.h"
 #include "guideway/study.h"
 
+#include "reference_problems.h"
+
 namespace guideway {
 namespace {
 
-// A dimensional two-span guideway (SI, as test_case_outputs.cpp): the deck acceleration is finite.
-ParamSet two_spans() {
-  return {{"k", 2.0},          {"span_length", 30.0}, {"EI", 1e10}, {"mass_per_length", 1e4},
-          {"speed", 60.0},     {"weight", 5e5},       {"fv", 1.0},  {"xi_m", 0.01},
-          {"pad_length", 5.0}, {"attachment_length", 15.0}, {"modes", 6.0}};
-}
+ParamSet two_spans() { return testing::two_span_guideway(); }
 
 const std::vector<std::string> kDeckAccel{"deck_accel_max",      "deck_accel_midspan",
                                           "deck_accel_max_g",    "deck_accel_midspan_g",
@@ -64,37 +61,25 @@ TEST(FieldParts, OnlyTheAskedPartsAndTheSameNumbersBitForBit) {
   ASSERT_TRUE(std::isfinite(full.outputs.at("deck_accel_max")[0]));
   ASSERT_TRUE(std::isfinite(full.outputs.at("phi_dyn")[0]));
 
+  // A case asking `outputs` has the parts `with` and lacks the parts `without`, and every output
+  // it has is the full case's, bit for bit.
+  auto check = [&](std::vector<std::string> outputs, const std::vector<const std::vector<std::string>*>& with,
+                   const std::vector<const std::vector<std::string>*>& without, const std::string& what) {
+    spec.outputs = std::move(outputs);
+    const CaseResult r = run_case(spec);
+    ASSERT_EQ(r.status, CaseStatus::Done) << what << ": " << r.error;
+    for (const auto* names : with) expect_present(r, *names, true, what);
+    for (const auto* names : without) expect_present(r, *names, false, what);
+    expect_identical(full, r, what);
+  };
   // Envelopes and reactions only (the speed target case).
-  spec.outputs = {"moment_envelope_max"};
-  const CaseResult env = run_case(spec);
-  ASSERT_EQ(env.status, CaseStatus::Done) << env.error;
-  expect_present(env, kAlways, true, "envelopes");
-  expect_present(env, kDeckAccel, false, "envelopes");
-  expect_present(env, kQuasiStatic, false, "envelopes");
-  expect_identical(full, env, "envelopes");
-
+  check({"moment_envelope_max"}, {&kAlways}, {&kDeckAccel, &kQuasiStatic}, "envelopes");
   // The dynamic factor brings the quasi-static response, not the deck acceleration.
-  spec.outputs = {"phi_dyn"};
-  const CaseResult phi = run_case(spec);
-  ASSERT_EQ(phi.status, CaseStatus::Done) << phi.error;
-  expect_present(phi, kQuasiStatic, true, "phi_dyn");
-  expect_present(phi, kDeckAccel, false, "phi_dyn");
-  expect_identical(full, phi, "phi_dyn");
-
+  check({"phi_dyn"}, {&kQuasiStatic}, {&kDeckAccel}, "phi_dyn");
   // A deck acceleration output brings the deck acceleration, not the quasi-static response.
-  spec.outputs = {"deck_accel_envelope_g"};
-  const CaseResult acc = run_case(spec);
-  ASSERT_EQ(acc.status, CaseStatus::Done) << acc.error;
-  expect_present(acc, kDeckAccel, true, "deck_accel");
-  expect_present(acc, kQuasiStatic, false, "deck_accel");
-  expect_identical(full, acc, "deck_accel");
-
+  check({"deck_accel_envelope_g"}, {&kDeckAccel}, {&kQuasiStatic}, "deck_accel");
   // No field output: no field at all (as before).
-  spec.outputs = {"Ym"};
-  const CaseResult none = run_case(spec);
-  ASSERT_EQ(none.status, CaseStatus::Done) << none.error;
-  expect_present(none, kAlways, false, "no field");
-  expect_identical(full, none, "no field");
+  check({"Ym"}, {}, {&kAlways}, "no field");
 }
 
 // deck_accel_ok (trains: EN 1990 A2 verdict on deck_accel_max) asks for the deck acceleration: a

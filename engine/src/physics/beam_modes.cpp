@@ -297,6 +297,21 @@ void ShapeSampler::seek(long n) {
 
 // The rotation / scaling recurrences and the outputs, mode by mode (the expressions of
 // update_outputs, in their order: the same doubles, also when the loop is vectorized).
+namespace {
+// One step dx along a span of the bounded basis (sin, cos of lambda xi rotated by the step's
+// (s0, s1) = (sin, cos)(lambda dx); the two exponentials scaled by s2, s3), in place; returns the
+// new basis (ShapeSampler and IntegralSampler share it).
+struct Basis4 {
+  double sn, cs, e1, e2;
+};
+inline Basis4 step_basis(double& b0, double& b1, double& b2, double& b3, double s0, double s1,
+                         double s2, double s3) {
+  const Basis4 b{b0 * s0 + b1 * s1, b1 * s0 - b0 * s1, b2 * s2, b3 * s3};
+  b0 = b.sn, b1 = b.cs, b2 = b.e1, b3 = b.e2;
+  return b;
+}
+}  // namespace
+
 template <bool Shape, bool Integral>
 void ShapeSampler::advance() {
   double* __restrict b0 = slot(kBasis);
@@ -318,14 +333,7 @@ void ShapeSampler::advance() {
   double* __restrict integral = integral_.data();
   const int nm = nm_;
   for (int m = 0; m < nm; ++m) {
-    const double sn = b0[m] * s0[m] + b1[m] * s1[m];
-    const double cs = b1[m] * s0[m] - b0[m] * s1[m];
-    const double e1 = b2[m] * s2[m];
-    const double e2 = b3[m] * s3[m];
-    b0[m] = sn;
-    b1[m] = cs;
-    b2[m] = e1;
-    b3[m] = e2;
+    const auto [sn, cs, e1, e2] = step_basis(b0[m], b1[m], b2[m], b3[m], s0[m], s1[m], s2[m], s3[m]);
     if constexpr (Shape) shape[m] = c0[m] * sn + c1[m] * cs + c2[m] * e1 + c3[m] * e2;
     if constexpr (Integral)
       integral[m] = start[m] + (c0[m] * (1.0 - cs) + c1[m] * sn + c2[m] * (e1 - enl[m]) + c3[m] * (1.0 - e2)) / lambda[m];
@@ -417,14 +425,7 @@ void advance_integrals(long n, double* __restrict b0, double* __restrict b1,
                        const double* __restrict lambda, const double* __restrict enl,
                        double* __restrict integral) {
   for (long i = 0; i < n; ++i) {
-    const double sn = b0[i] * s0[i] + b1[i] * s1[i];
-    const double cs = b1[i] * s0[i] - b0[i] * s1[i];
-    const double e1 = b2[i] * s2[i];
-    const double e2 = b3[i] * s3[i];
-    b0[i] = sn;
-    b1[i] = cs;
-    b2[i] = e1;
-    b3[i] = e2;
+    const auto [sn, cs, e1, e2] = step_basis(b0[i], b1[i], b2[i], b3[i], s0[i], s1[i], s2[i], s3[i]);
     integral[i] = start[i] + (c0[i] * (1.0 - cs) + c1[i] * sn + c2[i] * (e1 - enl[i]) + c3[i] * (1.0 - e2)) / lambda[i];
   }
 }
